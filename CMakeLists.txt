@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(pebblepack VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Random close packings of polydisperse spheres (Jodrey-Tory, Gan et al. 2010)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PEBBLEPACK_BUILD_TESTS "Build the test suite" ON)
+option(PEBBLEPACK_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(PEBBLEPACK_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
+
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
+
+add_library(pebblepack_warnings INTERFACE)
+target_compile_options(pebblepack_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_library(pebblepack
+  src/geometry/periodic_box.cpp
+  src/psd/size_distribution.cpp
+  src/grid/cell_grid.cpp
+  src/grid/verlet_lists.cpp
+  src/packing/indexed_heap.cpp
+  src/packing/jodrey_tory_parameters.cpp
+  src/packing/packing.cpp
+  src/packing/jodrey_tory.cpp
+  src/packing/overlap_check.cpp
+)
+add_library(pebblepack::pebblepack ALIAS pebblepack)
+target_include_directories(pebblepack PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${PCG_INCLUDE_DIR})
+target_compile_definitions(pebblepack PUBLIC PEBBLEPACK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pebblepack PUBLIC fmt::fmt PRIVATE pebblepack_warnings)
+if(PEBBLEPACK_NATIVE)
+  target_compile_options(pebblepack PRIVATE -march=native)
+endif()
+
+add_library(pebblepack_io
+  src/io/config.cpp
+  src/io/packing_csv.cpp
+  src/io/summary_json.cpp
+  src/io/diameters_file.cpp
+  src/io/atomic_file.cpp
+)
+add_library(pebblepack::io ALIAS pebblepack_io)
+target_link_libraries(pebblepack_io PUBLIC pebblepack tomlplusplus::tomlplusplus
+                      PRIVATE pebblepack_warnings)
+
+add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp)
+set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
+target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
+
+if(PEBBLEPACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PEBBLEPACK_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

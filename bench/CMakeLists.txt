@@ -1,0 +1,2 @@
+add_executable(bench_pack bench_pack.cpp)
+target_link_libraries(bench_pack PRIVATE pebblepack pebblepack_warnings)

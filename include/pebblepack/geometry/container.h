@@ -1,0 +1,41 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "pebblepack/core/aabb.h"
+#include "pebblepack/core/random.h"
+#include "pebblepack/core/vec3.h"
+
+namespace pebblepack::geometry {
+
+/// A region that spheres are packed into: rigid walls, periodic axes, or both.
+/// The Jodrey-Tory engine talks to containers only through this interface.
+class Container {
+ public:
+  virtual ~Container() = default;
+
+  /// Short name of the shape as used in config files ("periodic_box", "cylinder", ...).
+  virtual std::string shape() const = 0;
+  /// Volume of the region.
+  virtual double volume() const = 0;
+  /// Smallest axis-aligned box holding the region; for periodic axes, one period.
+  virtual core::Aabb bounding_box() const = 0;
+  /// Which of x, y, z wrap around.
+  virtual std::array<bool, 3> periodic_axes() const = 0;
+  /// A point drawn uniformly from the points of the region at least `clearance` from every wall.
+  virtual core::Vec3 sample_interior(core::RandomEngine& engine, double clearance) const = 0;
+  /// Signed distance from `point` to the nearest wall, positive inside; `inward_normal`, if
+  /// given, receives the unit normal of that wall pointing into the region.
+  virtual double signed_distance(const core::Vec3& point, core::Vec3* inward_normal) const = 0;
+  /// The centre of a sphere of `radius` at `centre` after shifting it along the inward wall
+  /// normals until it no longer crosses any wall (paper section 4.1).
+  virtual core::Vec3 push_inside(const core::Vec3& centre, double radius) const = 0;
+  /// The same container with every length multiplied by `factor` (> 0).
+  virtual std::unique_ptr<Container> scaled(double factor) const = 0;
+  /// A copy of this container.
+  virtual std::unique_ptr<Container> clone() const = 0;
+};
+
+}  // namespace pebblepack::geometry

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cassert>
+#include <cstdint>
+#include <vector>
+
+namespace pebblepack::grid {
+
+/// Per-item neighbour lists in one flat pool (DESIGN.md section 4): item i owns the slots
+/// [begin(i), begin(i) + size(i)) of the pool. An entry is a 32-bit word: the neighbour index in
+/// the low 27 bits and a periodic image code (0..26) in the high 5 bits. A list that outgrows
+/// its slots moves to the end of the pool with twice the room; the pool is compacted when more
+/// than half of it is abandoned.
+class VerletLists {
+ public:
+  /// Largest neighbour index an entry can hold.
+  static constexpr std::uint32_t MAX_ITEMS = (1u << 27) - 1;
+  static constexpr std::uint32_t INDEX_MASK = (1u << 27) - 1;
+  static constexpr int CODE_SHIFT = 27;
+
+  /// Lists for `item_count` items, each with room for `initial_capacity` entries.
+  VerletLists(std::size_t item_count, std::uint32_t initial_capacity);
+
+  /// Entry word for neighbour `index` seen through periodic image `code`.
+  static std::uint32_t entry(std::uint32_t index, std::uint32_t code) {
+    return index | (code << CODE_SHIFT);
+  }
+  /// Neighbour index of an entry word.
+  static std::uint32_t index_of(std::uint32_t word) { return word & INDEX_MASK; }
+  /// Periodic image code of an entry word.
+  static std::uint32_t code_of(std::uint32_t word) { return word >> CODE_SHIFT; }
+
+  /// First entry of item i's list.
+  const std::uint32_t* begin(std::uint32_t i) const { return pool_.data() + begin_[i]; }
+  /// One past the last entry of item i's list.
+  const std::uint32_t* end(std::uint32_t i) const { return pool_.data() + begin_[i] + size_[i]; }
+  /// Number of entries in item i's list.
+  std::uint32_t size(std::uint32_t i) const { return size_[i]; }
+
+  /// Appends an entry to item i's list.
+  void append(std::uint32_t i, std::uint32_t word) {
+    if (size_[i] == capacity_[i]) grow(i);
+    pool_[begin_[i] + size_[i]++] = word;
+  }
+  /// Removes the entry whose neighbour index is `index` from item i's list (order not kept);
+  /// does nothing if there is none.
+  void remove(std::uint32_t i, std::uint32_t index) {
+    std::uint32_t* first = pool_.data() + begin_[i];
+    const std::uint32_t n = size_[i];
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (index_of(first[k]) == index) {
+        first[k] = first[n - 1];
+        --size_[i];
+        return;
+      }
+    }
+  }
+  /// Empties item i's list (its slots stay reserved).
+  void clear(std::uint32_t i) { size_[i] = 0; }
+
+  /// Bytes held by the pool and the per-item bookkeeping.
+  std::size_t memory_bytes() const;
+  /// Total entries over all lists.
+  std::size_t total_entries() const;
+
+ private:
+  void grow(std::uint32_t i);
+  void compact();
+
+  std::vector<std::uint32_t> pool_;
+  std::vector<std::uint32_t> begin_;
+  std::vector<std::uint32_t> size_;
+  std::vector<std::uint32_t> capacity_;
+  std::size_t live_slots_ = 0;
+};
+
+}  // namespace pebblepack::grid

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "pebblepack/core/progress.h"
+#include "pebblepack/core/vec3.h"
+#include "pebblepack/geometry/container.h"
+#include "pebblepack/packing/jodrey_tory_parameters.h"
+#include "pebblepack/packing/packing.h"
+
+namespace pebblepack::packing {
+
+class JodreyToryState;
+
+/// The Jodrey-Tory random close packing algorithm for polydisperse spheres (Jodrey & Tory 1985,
+/// extended by Gan, Kamlah & Reimann 2010; DESIGN.md section 1).
+///
+/// The engine works in dimensionless units: a periodic container is used at the aspect ratio
+/// given and the final packing is scaled so that the spheres have the requested diameters.
+class JodreyTory {
+ public:
+  /// Sets up a run: `diameters` are the requested physical diameters (their ratios are the size
+  /// factors f_I = d_I / d_max), start positions are drawn uniformly from `container` with the
+  /// seed of `parameters`.
+  JodreyTory(const geometry::Container& container, std::vector<double> diameters,
+             const JodreyToryParameters& parameters);
+  /// Sets up a run from given start centres (engine units, inside `container`), for tests and
+  /// restarts; `outer_radius_scale` <= 0 means "the r~_out that gives phi_n = 1".
+  JodreyTory(const geometry::Container& container, std::vector<double> diameters,
+             const JodreyToryParameters& parameters, std::vector<core::Vec3> start_centres,
+             double outer_radius_scale = 0.0);
+  ~JodreyTory();
+  JodreyTory(JodreyTory&&) noexcept;
+  JodreyTory& operator=(JodreyTory&&) noexcept;
+
+  /// Runs iterations until r~_out <= r~_in, then verifies and returns the packing.
+  /// `observer`, if given, receives progress reports.
+  Packing run(core::ProgressObserver* observer = nullptr);
+
+  /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
+  bool step();
+  /// Whether r~_out <= r~_in holds.
+  bool finished() const;
+
+  /// Number of spheres N.
+  std::size_t size() const;
+  /// Iterations done.
+  std::uint64_t iterations() const;
+  /// Outer scaling radius r~_out (engine units).
+  double outer_radius_scale() const;
+  /// Inner scaling radius r~_in of Eq. 2 (engine units).
+  double inner_radius_scale() const;
+  /// The worst overlap: the pair attaining the minimum of Eq. 2.
+  std::pair<std::size_t, std::size_t> worst_pair() const;
+  /// Nominal packing factor phi_n (outer radii).
+  double nominal_packing_fraction() const;
+  /// True packing factor phi_t (inner radii).
+  double true_packing_fraction() const;
+  /// Size factor f_I of sphere `i` (engine order).
+  double size_factor(std::size_t i) const;
+  /// Current centre of sphere `i` (engine units; not wrapped).
+  core::Vec3 centre(std::size_t i) const;
+  /// r~_in recomputed by brute force over all pairs (minimum image): a test and debug oracle.
+  double brute_force_inner_radius_scale() const;
+
+ private:
+  std::unique_ptr<JodreyToryState> state_;
+};
+
+}  // namespace pebblepack::packing

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <cstdint>
+
+namespace pebblepack::packing {
+
+/// Parameters of the Jodrey-Tory algorithm (DESIGN.md section 1).
+struct JodreyToryParameters {
+  double contraction_rate = 1e-3;  ///< delta of Eq. 1, in (0, 1)
+  int move_exponent = 1;           ///< n of Eq. 3, one of 0, 1, 2, 3
+  std::uint64_t seed = 1;          ///< seed of the random engine that places the start positions
+  /// Verlet-list skin as a fraction of the mean start diameter, in (0, 2]: a tuning knob of the
+  /// neighbour search that changes speed and memory, never the packing.
+  double verlet_skin = 0.3;
+
+  /// Throws std::invalid_argument naming the parameter, the rule and the value if any is out of
+  /// range.
+  void validate() const;
+};
+
+}  // namespace pebblepack::packing

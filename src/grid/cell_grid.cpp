@@ -1,0 +1,95 @@
+#include "pebblepack/grid/cell_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace pebblepack::grid {
+
+CellGrid::CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, double min_cell_width,
+                   std::size_t item_count)
+    : domain_(domain), periodic_(periodic) {
+  if (!(min_cell_width > 0.0) || !std::isfinite(min_cell_width)) {
+    throw std::invalid_argument(
+        fmt::format("CellGrid: cell width must be a finite number > 0 (got {})", min_cell_width));
+  }
+  const core::Vec3 extent = domain.extent();
+  std::size_t total = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (!(extent[a] > 0.0)) {
+      throw std::invalid_argument(
+          fmt::format("CellGrid: domain extent along axis {} must be > 0 (got {})", a, extent[a]));
+    }
+    // At most ~2^10 cells per axis and 2^24 in all keeps the head array small.
+    const double wanted = std::floor(extent[a] / min_cell_width);
+    cells_[a] = static_cast<int>(std::clamp(wanted, 1.0, 1024.0));
+    total *= static_cast<std::size_t>(cells_[a]);
+  }
+  while (total > (std::size_t{1} << 24)) {
+    total = 1;
+    for (int a = 0; a < 3; ++a) {
+      cells_[a] = std::max(1, cells_[a] / 2);
+      total *= static_cast<std::size_t>(cells_[a]);
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    width_[a] = extent[a] / cells_[a];
+    inverse_width_[a] = 1.0 / width_[a];
+  }
+  head_.assign(total, NONE);
+  next_.assign(item_count, NONE);
+  prev_.assign(item_count, NONE);
+  cell_of_.assign(item_count, NONE);
+}
+
+std::array<int, 3> CellGrid::cell_coordinates(const core::Vec3& point) const {
+  std::array<int, 3> c;
+  for (int a = 0; a < 3; ++a) {
+    const double t = std::floor((point[a] - domain_.lower[a]) * inverse_width_[a]);
+    if (periodic_[a]) {
+      // fmod-free wrap: t may lie a few periods away for unwrapped coordinates.
+      const double n = cells_[a];
+      double w = t - n * std::floor(t / n);
+      if (w >= n) w -= n;
+      c[a] = static_cast<int>(w);
+    } else {
+      c[a] = static_cast<int>(std::clamp(t, 0.0, static_cast<double>(cells_[a] - 1)));
+    }
+  }
+  return c;
+}
+
+std::size_t CellGrid::cell_index(const core::Vec3& point) const {
+  const std::array<int, 3> c = cell_coordinates(point);
+  return (static_cast<std::size_t>(c[2]) * cells_[1] + c[1]) * cells_[0] + c[0];
+}
+
+void CellGrid::insert(std::uint32_t item, const core::Vec3& point) {
+  const auto cell = static_cast<std::uint32_t>(cell_index(point));
+  cell_of_[item] = cell;
+  prev_[item] = NONE;
+  next_[item] = head_[cell];
+  if (head_[cell] != NONE) prev_[head_[cell]] = item;
+  head_[cell] = item;
+}
+
+void CellGrid::unlink(std::uint32_t item) {
+  const std::uint32_t cell = cell_of_[item];
+  if (prev_[item] != NONE) {
+    next_[prev_[item]] = next_[item];
+  } else {
+    head_[cell] = next_[item];
+  }
+  if (next_[item] != NONE) prev_[next_[item]] = prev_[item];
+}
+
+void CellGrid::move(std::uint32_t item, const core::Vec3& point) {
+  const auto cell = static_cast<std::uint32_t>(cell_index(point));
+  if (cell == cell_of_[item]) return;
+  unlink(item);
+  insert(item, point);
+}
+
+}  // namespace pebblepack::grid

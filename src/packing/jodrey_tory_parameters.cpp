@@ -1,0 +1,25 @@
+#include "pebblepack/packing/jodrey_tory_parameters.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace pebblepack::packing {
+
+void JodreyToryParameters::validate() const {
+  if (!(contraction_rate > 0.0 && contraction_rate < 1.0)) {
+    throw std::invalid_argument(fmt::format(
+        "jodrey_tory.contraction_rate must lie in (0, 1) (got {})", contraction_rate));
+  }
+  if (move_exponent < 0 || move_exponent > 3) {
+    throw std::invalid_argument(fmt::format(
+        "jodrey_tory.move_exponent must be one of 0, 1, 2, 3 (got {})", move_exponent));
+  }
+  if (!(verlet_skin > 0.0 && verlet_skin <= 2.0)) {
+    throw std::invalid_argument(
+        fmt::format("jodrey_tory.verlet_skin must lie in (0, 2] (got {})", verlet_skin));
+  }
+}
+
+}  // namespace pebblepack::packing

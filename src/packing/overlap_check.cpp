@@ -1,0 +1,42 @@
+#include "pebblepack/packing/overlap_check.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pebblepack/grid/close_pairs.h"
+
+namespace pebblepack::packing {
+
+double max_relative_overlap(const std::vector<core::Vec3>& centres,
+                            const std::vector<double>& radii,
+                            const geometry::Container& container) {
+  if (centres.size() != radii.size()) {
+    throw std::invalid_argument(fmt::format("max_relative_overlap: {} centres but {} radii",
+                                            centres.size(), radii.size()));
+  }
+  if (centres.size() < 2) return 0.0;
+  const double largest = *std::max_element(radii.begin(), radii.end());
+  double worst = 0.0;
+  grid::for_each_close_pair(centres, container.bounding_box(), container.periodic_axes(),
+                            2.0 * largest, [&](std::uint32_t i, std::uint32_t j, double d) {
+                              const double contact = radii[i] + radii[j];
+                              worst = std::max(worst, (contact - d) / contact);
+                            });
+  return worst;
+}
+
+double verify_no_overlap(const std::vector<core::Vec3>& centres, const std::vector<double>& radii,
+                         const geometry::Container& container, double relative_tolerance) {
+  const double worst = max_relative_overlap(centres, radii, container);
+  if (worst > relative_tolerance) {
+    throw std::runtime_error(fmt::format(
+        "packing verification failed: two spheres overlap by {:.3e} of their contact distance "
+        "(tolerance {:.1e})",
+        worst, relative_tolerance));
+  }
+  return worst;
+}
+
+}  // namespace pebblepack::packing

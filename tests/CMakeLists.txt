@@ -1,0 +1,21 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# Directory holding ../shared/reference (absent on users' machines: tests that need it skip).
+set(PEBBLEPACK_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared")
+
+# pebblepack_add_test(NAME SOURCES... [LIBS libs...]): one GoogleTest executable, tests discovered.
+function(pebblepack_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE pebblepack ${ARG_LIBS} GTest::gtest_main pebblepack_warnings)
+  target_compile_definitions(${name} PRIVATE
+    PEBBLEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PEBBLEPACK_SHARED_DIR="${PEBBLEPACK_SHARED_DIR}"
+    PEBBLEPACK_CLI="$<TARGET_FILE:pebblepack_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(validation)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+pebblepack_add_test(test_validation SOURCES test_packing_validation.cpp)
