@@ -8,13 +8,18 @@
 
 namespace pebblepack::grid {
 
-CellGrid::CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, double min_cell_width,
-                   std::size_t item_count)
-    : domain_(domain), periodic_(periodic) {
-  if (!(min_cell_width > 0.0) || !std::isfinite(min_cell_width)) {
+CellGrid::CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, double reach,
+                   std::size_t item_count, int span)
+    : domain_(domain), periodic_(periodic), span_(span) {
+  if (!(reach > 0.0) || !std::isfinite(reach)) {
     throw std::invalid_argument(
-        fmt::format("CellGrid: cell width must be a finite number > 0 (got {})", min_cell_width));
+        fmt::format("CellGrid: reach must be a finite number > 0 (got {})", reach));
   }
+  if (span < 1 || span > MAX_SPAN) {
+    throw std::invalid_argument(
+        fmt::format("CellGrid: span must lie in [1, {}] (got {})", MAX_SPAN, span));
+  }
+  const double min_cell_width = reach / span;
   const core::Vec3 extent = domain.extent();
   std::size_t total = 1;
   for (int a = 0; a < 3; ++a) {

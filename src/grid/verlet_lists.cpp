@@ -14,6 +14,10 @@ VerletLists::VerletLists(std::size_t item_count, std::uint32_t initial_capacity)
   }
   const std::uint32_t capacity = std::max<std::uint32_t>(initial_capacity, 1);
   live_slots_ = item_count * capacity;
+  if (live_slots_ >= 0xffffffffu) {
+    throw std::length_error(
+        fmt::format("VerletLists: {} items x {} slots exceed 2^32 entries", item_count, capacity));
+  }
   pool_.assign(live_slots_, 0);
   begin_.resize(item_count);
   size_.assign(item_count, 0);

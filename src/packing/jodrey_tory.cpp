@@ -29,14 +29,25 @@ using grid::VerletLists;
 
 constexpr double INFINITE = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t NONE = 0xffffffffu;
+/// Cells of the neighbour grid are reach / GRID_SPAN wide: finer cells than the reach mean fewer
+/// candidates to test when a list is rebuilt.
+constexpr int GRID_SPAN = 2;
 /// Iterations between progress reports.
 constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 18;
-/// Image code of the unshifted image (kx = ky = kz = 0).
-constexpr std::uint32_t CENTRAL_IMAGE = 13;
+/// 2^64 and 2^-64: a box edge is 2^64 position units.
+constexpr double TWO_64 = 18446744073709551616.0;
+constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
 
-/// Centre (unwrapped, engine units) and size factor of one sphere, one half cache line.
+/// One sphere: its centre in position units along each axis, and its size factor f_I.
+///
+/// A periodic edge of length L is 2^64 units, so a coordinate is a uint64_t that wraps around
+/// the box by itself, the signed difference of two coordinates is the minimum image, and no
+/// position ever needs wrapping or an image shift. Every move changes a coordinate by a whole
+/// number of units (resolution L / 2^64 ~ 5e-20 L), so the trajectory is exactly the same
+/// whatever the neighbour lists do.
 struct alignas(32) Sphere {
-  double x, y, z, f;
+  std::uint64_t x, y, z;
+  double f;
 };
 
 /// f^n for the move law of Eq. 3.
@@ -51,6 +62,11 @@ double power(double f, int n) {
     default:
       return f * f * f;
   }
+}
+
+/// A length in units rounded to the nearest whole unit (|units| < 2^63).
+std::int64_t round_units(double units) {
+  return static_cast<std::int64_t>(units + (units >= 0.0 ? 0.5 : -0.5));
 }
 
 /// Interleaves the low 10 bits of x, y, z (Morton order along a Z curve).
@@ -77,7 +93,7 @@ class JodreyToryState {
 
   bool finished() const { return outer_ <= inner(); }
   bool step();
-  Packing finish(std::uint64_t iterations_before_finish);
+  Packing finish() const;
   double inner() const { return std::sqrt(heap_.top_key()); }
   double nominal() const { return volume_factor_ * outer_ * outer_ * outer_; }
   double true_fraction() const {
@@ -86,7 +102,8 @@ class JodreyToryState {
   }
   std::pair<std::size_t, std::size_t> worst_pair() const {
     const std::uint32_t i = heap_.top();
-    return {i, VerletLists::index_of(nearest_[i])};
+    const std::uint32_t j = nearest_[i];
+    return {std::min(i, j), std::max(i, j)};
   }
   double brute_force_inner() const;
 
@@ -94,28 +111,49 @@ class JodreyToryState {
   std::uint64_t iterations() const { return iterations_; }
   double outer() const { return outer_; }
   double size_factor(std::size_t i) const { return spheres_[i].f; }
-  Vec3 centre(std::size_t i) const { return {spheres_[i].x, spheres_[i].y, spheres_[i].z}; }
+  Vec3 centre(std::size_t i) const { return position(static_cast<std::uint32_t>(i)); }
 
  private:
-  Vec3 position(std::uint32_t i) const { return {spheres_[i].x, spheres_[i].y, spheres_[i].z}; }
-  /// Squared scaled distance (delta(I,J) / (f_I + f_J))^2 of Eq. 2 for list entry `word` of i.
-  double scaled2(std::uint32_t i, std::uint32_t word) const {
-    const Sphere& a = spheres_[i];
-    const Sphere& b = spheres_[VerletLists::index_of(word)];
-    const Vec3& s = shift_[VerletLists::code_of(word)];
-    const double dx = b.x + s.x - a.x;
-    const double dy = b.y + s.y - a.y;
-    const double dz = b.z + s.z - a.z;
-    const double fs = a.f + b.f;
-    return (dx * dx + dy * dy + dz * dz) / (fs * fs);
+  /// Centre of sphere i in engine units, inside [0, L).
+  Vec3 position(std::uint32_t i) const {
+    const Sphere& s = spheres_[i];
+    return {static_cast<double>(s.x) * unit_.x, static_cast<double>(s.y) * unit_.y,
+            static_cast<double>(s.z) * unit_.z};
   }
-  void link(std::uint32_t i, std::uint32_t j);
+  /// Minimum-image vector from sphere a to sphere b in engine units.
+  Vec3 separation(const Sphere& a, const Sphere& b) const {
+    return {static_cast<double>(static_cast<std::int64_t>(b.x - a.x)) * unit_.x,
+            static_cast<double>(static_cast<std::int64_t>(b.y - a.y)) * unit_.y,
+            static_cast<double>(static_cast<std::int64_t>(b.z - a.z)) * unit_.z};
+  }
+  /// Squared minimum-image distance between spheres a and b in engine units.
+  static double distance2(const Sphere& a, const Sphere& b, const Vec3& unit) {
+    const double dx = static_cast<double>(static_cast<std::int64_t>(b.x - a.x)) * unit.x;
+    const double dy = static_cast<double>(static_cast<std::int64_t>(b.y - a.y)) * unit.y;
+    const double dz = static_cast<double>(static_cast<std::int64_t>(b.z - a.z)) * unit.z;
+    return dx * dx + dy * dy + dz * dz;
+  }
+  /// Moves sphere s by `length` along the unit vector u.
+  void displace(Sphere& s, const Vec3& u, double length) const {
+    s.x += static_cast<std::uint64_t>(round_units(length * u.x * inverse_unit_.x));
+    s.y += static_cast<std::uint64_t>(round_units(length * u.y * inverse_unit_.y));
+    s.z += static_cast<std::uint64_t>(round_units(length * u.z * inverse_unit_.z));
+  }
+  /// Whether sphere j's reference lies within the list cutoff of sphere i's,
+  /// (f_I + f_J) r~_out + skin.
+  bool within_cutoff(std::uint32_t i, std::uint32_t j) const {
+    const double cut = (spheres_[i].f + spheres_[j].f) * outer_ + skin_;
+    return core::norm2(separation(reference_[i], reference_[j])) < cut * cut;
+  }
+  /// Rebuilds i's list around its current centre and mends the lists of its old and new
+  /// neighbours.
   void rebuild_list(std::uint32_t i);
-  /// Recomputes nearest_[i] and key_[i] from i's whole list; fills scratch with each entry's
-  /// squared scaled distance if given.
-  void rescan(std::uint32_t i, std::vector<double>* scratch);
-  void update_neighbours_of(std::uint32_t moved, const std::vector<double>& scaled2_of_entries,
-                            std::uint32_t other);
+  /// Recomputes nearest_[i] and key_[i] from i's whole list.
+  void rescan(std::uint32_t i);
+  /// Rescans a sphere that moved and, in the same pass, brings the nearest neighbours and keys
+  /// of the spheres in its list up to date; `other`, the partner of the move, is left to its own
+  /// pass.
+  void refresh_moved(std::uint32_t moved, std::uint32_t other);
   void mark_changed(std::uint32_t k);
   void mark_rescan(std::uint32_t k);
   void next_stamp();
@@ -125,23 +163,25 @@ class JodreyToryState {
   JodreyToryParameters parameters_;
   core::RandomEngine engine_;
 
+  Vec3 unit_;          ///< engine length of one position unit along each axis, L / 2^64
+  Vec3 inverse_unit_;  ///< 2^64 / L
   std::vector<Sphere> spheres_;
-  std::vector<double> f_power_;  ///< f_I^n of Eq. 3
-  std::vector<Vec3> reference_;  ///< centre at the last rebuild of the sphere's list
-  std::array<Vec3, 27> shift_;   ///< periodic image vectors by image code
-  grid::CellGrid grid_;          ///< spheres filed by reference position
-  VerletLists lists_;            ///< symmetric: j in list(i) <=> i in list(j)
-  std::vector<std::uint32_t> nearest_;  ///< list entry of each sphere's nearest neighbour
+  std::vector<double> f_power_;     ///< f_I^n of Eq. 3
+  std::vector<Sphere> reference_;   ///< centre at the last rebuild of the sphere's list
+  grid::CellGrid grid_;             ///< spheres filed by reference position
+  VerletLists lists_;               ///< symmetric: j in list(i) <=> i in list(j)
+  std::vector<std::uint32_t> nearest_;  ///< each sphere's nearest neighbour in the metric of Eq. 2
   std::vector<double> key_;             ///< squared scaled distance to that neighbour
   IndexedHeap heap_;
 
-  // Per-iteration bookkeeping, kept to avoid allocation inside the loop.
-  std::vector<std::uint32_t> stamp_;
+  // Bookkeeping kept between iterations so that the loop never allocates.
+  std::vector<std::uint32_t> stamp_;  ///< base+1: key changed, base+2: needs a rescan
   std::uint32_t stamp_base_ = 0;
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> to_rescan_;
-  std::vector<double> scratch_i_;
-  std::vector<double> scratch_j_;
+  std::vector<std::uint32_t> list_mark_;  ///< marks old neighbours during a rebuild
+  std::uint32_t list_tag_ = 0;
+  std::vector<std::uint32_t> new_entries_;
 
   double volume_factor_ = 0.0;  ///< phi_n = volume_factor_ * r_out^3
   double initial_outer_ = 0.0;  ///< r~_out(0)
@@ -185,6 +225,8 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   const double d_max = *std::max_element(diameters_.begin(), diameters_.end());
   const Vec3 edges = box_->edges();
   const double volume = box_->volume();
+  unit_ = edges * INVERSE_TWO_64;
+  inverse_unit_ = {TWO_64 / edges.x, TWO_64 / edges.y, TWO_64 / edges.z};
 
   // Start positions: uniform in the box, then renumbered along a Morton curve so that spheres
   // near in space are near in memory.
@@ -196,9 +238,9 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     std::vector<std::uint32_t> order(n);
     std::vector<std::uint32_t> code(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 w = box_->wrap(centres[i]);
       auto cell = [&](int a) {
-        return static_cast<std::uint32_t>(std::min(1023.0, std::floor(w[a] / edges[a] * 1024.0)));
+        return static_cast<std::uint32_t>(
+            std::min(1023.0, std::floor(centres[i][a] / edges[a] * 1024.0)));
       };
       code[i] = morton_code(cell(0), cell(1), cell(2));
     }
@@ -222,7 +264,11 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   double sum_f = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double f = diameters_[i] / d_max;
-    spheres_[i] = {centres[i].x, centres[i].y, centres[i].z, f};
+    const Vec3 w = box_->wrap(centres[i]);
+    auto units = [&](int a) {
+      return static_cast<std::uint64_t>(std::min(w[a] * inverse_unit_[a], 0x1.fffffffffffffp63));
+    };
+    spheres_[i] = {units(0), units(1), units(2), f};
     f_power_[i] = power(f, parameters_.move_exponent);
     sum_f3 += f * f * f;
     sum_f += f;
@@ -235,7 +281,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
   half_skin2_ = 0.25 * skin_ * skin_;
 
-  // Minimum image must be unique for every pair in reach.
+  // The minimum image must be unique for every pair in reach.
   const double reach = 2.0 * initial_outer_ + skin_;  // largest pair cutoff (f_max = 1)
   const double min_edge = std::min({edges.x, edges.y, edges.z});
   if (reach >= 0.5 * min_edge) {
@@ -246,89 +292,141 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
         reach / min_edge, n));
   }
 
-  for (int kz = -1; kz <= 1; ++kz) {
-    for (int ky = -1; ky <= 1; ++ky) {
-      for (int kx = -1; kx <= 1; ++kx) {
-        shift_[(kx + 1) + 3 * (ky + 1) + 9 * (kz + 1)] = {kx * edges.x, ky * edges.y,
-                                                           kz * edges.z};
-      }
-    }
-  }
-
-  grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n);
+  grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n, GRID_SPAN);
   // Room for the expected number of neighbours of a mean sphere in reach at phi_n = 1, with
   // margin; larger spheres' lists grow on demand.
   const double mean_cut = 2.0 * initial_outer_ * (sum_f / static_cast<double>(n)) + skin_;
-  const double expected =
-      static_cast<double>(n) / volume * 4.0 / 3.0 * std::numbers::pi * mean_cut * mean_cut * mean_cut;
+  const double expected = static_cast<double>(n) / volume * 4.0 / 3.0 * std::numbers::pi *
+                          mean_cut * mean_cut * mean_cut;
   lists_ = VerletLists(n, static_cast<std::uint32_t>(std::ceil(1.5 * expected)) + 8);
-  reference_ = centres;
+  reference_ = spheres_;
   for (std::uint32_t i = 0; i < n; ++i) {
-    grid_.for_each_near(reference_[i], [&](std::uint32_t j) { link(i, j); });
-    grid_.insert(i, reference_[i]);
+    const Vec3 p = position(i);
+    grid_.for_each_near(p, [&](std::uint32_t j) {
+      if (within_cutoff(i, j)) {
+        lists_.append(i, j);
+        lists_.append(j, i);
+      }
+    });
+    grid_.insert(i, p);
   }
 
   nearest_.assign(n, NONE);
   key_.assign(n, INFINITE);
-  for (std::uint32_t i = 0; i < n; ++i) rescan(i, nullptr);
+  for (std::uint32_t i = 0; i < n; ++i) rescan(i);
   heap_ = IndexedHeap(key_);
 
   stamp_.assign(n, 0);
   changed_.reserve(256);
   to_rescan_.reserve(256);
-}
-
-void JodreyToryState::link(std::uint32_t i, std::uint32_t j) {
-  Vec3 d = reference_[j] - reference_[i];
-  const Vec3 edges = box_->edges();
-  int k[3];
-  for (int a = 0; a < 3; ++a) {
-    // Round to the nearest whole period by truncation (one instruction, unlike nearbyint).
-    const double t = d[a] / edges[a];
-    k[a] = -static_cast<int>(t + (t >= 0.0 ? 0.5 : -0.5));
-    d[a] += k[a] * edges[a];
-  }
-  const double cut = (spheres_[i].f + spheres_[j].f) * outer_ + skin_;
-  if (core::norm2(d) >= cut * cut) return;
-  const auto code = static_cast<std::uint32_t>((k[0] + 1) + 3 * (k[1] + 1) + 9 * (k[2] + 1));
-  lists_.append(i, VerletLists::entry(j, code));
-  lists_.append(j, VerletLists::entry(i, 26 - code));
+  list_mark_.assign(n, 0);
+  new_entries_.reserve(256);
 }
 
 void JodreyToryState::rebuild_list(std::uint32_t i) {
-  for (const std::uint32_t* w = lists_.begin(i); w != lists_.end(i); ++w) {
-    const std::uint32_t k = VerletLists::index_of(*w);
-    lists_.remove(k, i);
-    if (VerletLists::index_of(nearest_[k]) == i) mark_rescan(k);
+  if (++list_tag_ == 0xffffffffu) {
+    std::fill(list_mark_.begin(), list_mark_.end(), 0u);
+    list_tag_ = 1;
   }
-  lists_.clear(i);
-  reference_[i] = position(i);
-  grid_.move(i, reference_[i]);
-  grid_.for_each_near(reference_[i], [&](std::uint32_t j) {
-    if (j != i) link(i, j);
-  });
-}
+  const std::uint32_t old_tag = list_tag_;
+  for (const std::uint32_t* k = lists_.begin(i); k != lists_.end(i); ++k) {
+    list_mark_[*k] = old_tag;
+  }
+  reference_[i] = spheres_[i];
+  const Vec3 p = position(i);
+  grid_.move(i, p);
 
-void JodreyToryState::rescan(std::uint32_t i, std::vector<double>* scratch) {
-  double best = INFINITE;
-  std::uint32_t best_word = NONE;
-  const std::uint32_t* first = lists_.begin(i);
-  const std::uint32_t count = lists_.size(i);
-  if (scratch != nullptr) scratch->resize(count);
-  for (std::uint32_t k = 0; k < count; ++k) {
-    const double s2 = scaled2(i, first[k]);
-    if (scratch != nullptr) (*scratch)[k] = s2;
-    if (s2 < best) {
-      best = s2;
-      best_word = first[k];
+  // New neighbours join both lists; old ones found again are only unmarked.
+  new_entries_.clear();
+  grid_.for_each_near(p, [&](std::uint32_t j) {
+    if (j == i || !within_cutoff(i, j)) return;
+    new_entries_.push_back(j);
+    if (list_mark_[j] == old_tag) {
+      list_mark_[j] = 0;
+    } else {
+      lists_.append(j, i);
+    }
+  });
+  // Old neighbours not found again leave; those whose nearest was i must look again.
+  for (const std::uint32_t* w = lists_.begin(i); w != lists_.end(i); ++w) {
+    const std::uint32_t k = *w;
+    if (list_mark_[k] == old_tag) {
+      lists_.remove(k, i);
+      if (nearest_[k] == i) mark_rescan(k);
     }
   }
-  nearest_[i] = best_word;
+  lists_.clear(i);
+  for (const std::uint32_t j : new_entries_) lists_.append(i, j);
+}
+
+void JodreyToryState::rescan(std::uint32_t i) {
+  // Hot loop: everything it reads is held in locals, so stores elsewhere cannot force reloads.
+  // It compares d^2 < best (f_I + f_J)^2 rather than dividing for every entry.
+  const Sphere* spheres = spheres_.data();
+  const Sphere a = spheres[i];
+  const Vec3 unit = unit_;
+  double best = INFINITE;
+  std::uint32_t best_j = NONE;
+  for (const std::uint32_t *k = lists_.begin(i), *end = lists_.end(i); k != end; ++k) {
+    const Sphere& b = spheres[*k];
+    const double d2 = distance2(a, b, unit);
+    const double fs2 = (a.f + b.f) * (a.f + b.f);
+    if (d2 < best * fs2) {
+      best = d2 / fs2;
+      best_j = *k;
+    }
+  }
+  nearest_[i] = best_j;
   key_[i] = best;
 }
 
+void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
+  const Sphere* spheres = spheres_.data();
+  double* key = key_.data();
+  std::uint32_t* nearest = nearest_.data();
+  std::uint32_t* stamp = stamp_.data();
+  const std::uint32_t changed_tag = stamp_base_ + 1;
+  const std::uint32_t rescan_tag = stamp_base_ + 2;
+  const Sphere a = spheres[moved];
+  const Vec3 unit = unit_;
+  double best = INFINITE;
+  std::uint32_t best_j = NONE;
+  for (const std::uint32_t *e = lists_.begin(moved), *end = lists_.end(moved); e != end; ++e) {
+    const std::uint32_t k = *e;
+    const Sphere& b = spheres[k];
+    const double d2 = distance2(a, b, unit);
+    const double fs2 = (a.f + b.f) * (a.f + b.f);
+    if (d2 < best * fs2) {
+      best = d2 / fs2;
+      best_j = k;
+    }
+    if (k == other || stamp[k] == rescan_tag) continue;
+    const double limit = key[k] * fs2;
+    if (nearest[k] == moved) {
+      if (d2 > limit) {
+        // It moved away from k: another neighbour may now be nearest.
+        if (stamp[k] != changed_tag) changed_.push_back(k);
+        stamp[k] = rescan_tag;
+        to_rescan_.push_back(k);
+        continue;
+      }
+    } else if (d2 < limit) {
+      nearest[k] = moved;
+    } else {
+      continue;
+    }
+    key[k] = d2 / fs2;
+    if (stamp[k] != changed_tag) {
+      stamp[k] = changed_tag;
+      changed_.push_back(k);
+    }
+  }
+  nearest[moved] = best_j;
+  key[moved] = best;
+  mark_changed(moved);
+}
+
 void JodreyToryState::next_stamp() {
-  // Stamps base+1 (changed) and base+2 (rescan) mark spheres in this iteration.
   if (stamp_base_ >= 0xfffffff0u) {
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     stamp_base_ = 0;
@@ -353,48 +451,19 @@ void JodreyToryState::mark_rescan(std::uint32_t k) {
   }
 }
 
-void JodreyToryState::update_neighbours_of(std::uint32_t moved,
-                                           const std::vector<double>& scaled2_of_entries,
-                                           std::uint32_t other) {
-  const std::uint32_t* first = lists_.begin(moved);
-  const std::uint32_t count = lists_.size(moved);
-  for (std::uint32_t e = 0; e < count; ++e) {
-    const std::uint32_t k = VerletLists::index_of(first[e]);
-    if (k == other || stamp_[k] == stamp_base_ + 2) continue;
-    const double s2 = scaled2_of_entries[e];
-    if (VerletLists::index_of(nearest_[k]) == moved) {
-      if (s2 <= key_[k]) {
-        key_[k] = s2;
-        mark_changed(k);
-      } else {
-        mark_rescan(k);  // it moved away from k: another neighbour may now be nearest
-      }
-    } else if (s2 < key_[k]) {
-      nearest_[k] = VerletLists::entry(moved, 26 - VerletLists::code_of(first[e]));
-      key_[k] = s2;
-      mark_changed(k);
-    }
-  }
-}
-
 bool JodreyToryState::step() {
   if (finished()) return false;
   next_stamp();
 
-  // 1. The worst overlap (Eq. 2): the sphere on top of the heap and its nearest neighbour.
-  // The pair is oriented from its lower index so the result does not depend on which of its
-  // two equal heap keys the heap happens to hold on top.
+  // 1. The worst overlap (Eq. 2): the sphere on top of the heap and its nearest neighbour,
+  //    oriented from the lower index so that the move does not depend on which of the pair's
+  //    two equal keys the heap holds on top.
   std::uint32_t i = heap_.top();
-  std::uint32_t word = nearest_[i];
-  std::uint32_t j = VerletLists::index_of(word);
-  if (j < i) {
-    word = VerletLists::entry(i, 26 - VerletLists::code_of(word));
-    std::swap(i, j);
-  }
+  std::uint32_t j = nearest_[i];
+  if (j < i) std::swap(i, j);
   Sphere& a = spheres_[i];
   Sphere& b = spheres_[j];
-  const Vec3& s = shift_[VerletLists::code_of(word)];
-  Vec3 u{b.x + s.x - a.x, b.y + s.y - a.y, b.z + s.z - a.z};
+  Vec3 u = separation(a, b);
   const double distance = core::norm(u);
   if (distance > 0.0) {
     u *= 1.0 / distance;
@@ -410,24 +479,16 @@ bool JodreyToryState::step() {
   const double omega = (a.f + b.f) * outer_ - distance;
   const double move_i = omega * f_power_[j] / (f_power_[i] + f_power_[j]);
   const double move_j = omega - move_i;
-  a.x -= move_i * u.x;
-  a.y -= move_i * u.y;
-  a.z -= move_i * u.z;
-  b.x += move_j * u.x;
-  b.y += move_j * u.y;
-  b.z += move_j * u.z;
+  displace(a, u, -move_i);
+  displace(b, u, move_j);
   // 3. Walls: none in a periodic box.
 
   // 4. r~_in incrementally: only the moved spheres and their neighbours change.
-  if (core::norm2(position(i) - reference_[i]) > half_skin2_) rebuild_list(i);
-  if (core::norm2(position(j) - reference_[j]) > half_skin2_) rebuild_list(j);
-  rescan(i, &scratch_i_);
-  rescan(j, &scratch_j_);
-  mark_changed(i);
-  mark_changed(j);
-  update_neighbours_of(i, scratch_i_, j);
-  update_neighbours_of(j, scratch_j_, i);
-  for (const std::uint32_t k : to_rescan_) rescan(k, nullptr);
+  if (core::norm2(separation(reference_[i], a)) > half_skin2_) rebuild_list(i);
+  if (core::norm2(separation(reference_[j], b)) > half_skin2_) rebuild_list(j);
+  refresh_moved(i, j);
+  refresh_moved(j, i);
+  for (const std::uint32_t k : to_rescan_) rescan(k);
   for (const std::uint32_t k : changed_) heap_.update(k, key_[k]);
   ++iterations_;
 
@@ -457,16 +518,17 @@ double JodreyToryState::brute_force_inner() const {
   return best;
 }
 
-Packing JodreyToryState::finish(std::uint64_t /*unused*/) {
+Packing JodreyToryState::finish() const {
   const std::size_t n = spheres_.size();
-  std::vector<Vec3> wrapped(n);
-  for (std::uint32_t i = 0; i < n; ++i) wrapped[i] = box_->wrap(position(i));
+  std::vector<Vec3> centres(n);
+  for (std::uint32_t i = 0; i < n; ++i) centres[i] = box_->wrap(position(i));
 
   // The tracked minimum covers every pair closer than r~_out; pairs beyond it are not tracked,
-  // so take the final r~_in from all pairs within a little more than the outer contact range.
+  // so take the final r~_in from all pairs within a little more than the outer contact range,
+  // measured on the centres as they will be written.
   const double search_scale = outer_ * (1.0 + 1e-6);
   double inner = search_scale;
-  grid::for_each_close_pair(wrapped, box_->bounding_box(), {true, true, true},
+  grid::for_each_close_pair(centres, box_->bounding_box(), {true, true, true},
                             2.0 * search_scale, [&](std::uint32_t i, std::uint32_t j, double d) {
                               inner = std::min(inner, d / (spheres_[i].f + spheres_[j].f));
                             });
@@ -477,10 +539,10 @@ Packing JodreyToryState::finish(std::uint64_t /*unused*/) {
   packing.centres.resize(n);
   packing.radii.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    packing.centres[i] = wrapped[i] * packing.length_scale;
+    packing.centres[i] = centres[i] * packing.length_scale;
     packing.radii[i] = 0.5 * diameters_[i];
   }
-  auto physical_box = box_->scaled(packing.length_scale);
+  const auto physical_box = box_->scaled(packing.length_scale);
   packing.box_edges = box_->edges() * packing.length_scale;
   packing.container_volume = physical_box->volume();
   double sphere_volume = 0.0;
@@ -525,7 +587,7 @@ Packing JodreyTory::run(core::ProgressObserver* observer) {
   if (observer != nullptr) {
     observer->report({state_->iterations(), state_->nominal(), state_->true_fraction()});
   }
-  return state_->finish(0);
+  return state_->finish();
 }
 
 bool JodreyTory::step() { return state_->step(); }

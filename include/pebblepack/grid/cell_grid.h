@@ -9,17 +9,18 @@
 
 namespace pebblepack::grid {
 
-/// A uniform cell grid over a box, each cell at least `min_cell_width` wide, holding items
-/// (sphere indices) in intrusive per-cell lists so an item moves between cells in O(1).
-/// Periodic axes wrap; on walled axes points outside the box fall into the border cells.
+/// A uniform cell grid over a box holding items (sphere indices) in intrusive per-cell lists,
+/// so an item moves between cells in O(1). Cells are at least reach / span wide, so the block of
+/// (2 span + 1)^3 cells around a point holds every item within `reach` of it. Periodic axes
+/// wrap; on walled axes points outside the box fall into the border cells.
 class CellGrid {
  public:
   /// Item sentinel: "no item".
   static constexpr std::uint32_t NONE = 0xffffffffu;
 
-  /// A grid over `domain` for items 0 .. item_count-1, none inserted yet.
-  CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, double min_cell_width,
-           std::size_t item_count);
+  /// A grid over `domain` for items 0 .. item_count-1, none inserted yet; `span` >= 1.
+  CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, double reach,
+           std::size_t item_count, int span = 1);
 
   /// Files `item` under the cell of `point` (the item must not be in the grid).
   void insert(std::uint32_t item, const core::Vec3& point);
@@ -30,25 +31,28 @@ class CellGrid {
   /// Edge length of a cell along each axis.
   const core::Vec3& cell_width() const { return width_; }
 
-  /// Calls f(item) for every item in the 3x3x3 block of cells around the cell of `point`, each
-  /// cell once even where fewer than three cells span a periodic axis.
+  /// Calls f(item) for every item in the block of (2 span + 1)^3 cells around the cell of
+  /// `point`, each cell once even where fewer cells than that span a periodic axis.
   template <class F>
   void for_each_near(const core::Vec3& point, F&& f) const {
     const std::array<int, 3> c = cell_coordinates(point);
-    std::array<std::array<int, 3>, 3> axis_cells;
+    constexpr int MAX_BLOCK = 2 * MAX_SPAN + 1;
+    std::array<std::array<int, MAX_BLOCK>, 3> axis_cells;
     std::array<int, 3> axis_count;
     for (int a = 0; a < 3; ++a) {
       int k = 0;
-      for (int offset = -1; offset <= 1; ++offset) {
-        int v = c[a] + offset;
-        if (periodic_[a]) {
-          if (cells_[a] < 3 && offset == -1) continue;  // -1 and +1 name the same cell, or c
-          if (cells_[a] == 1 && offset == 1) continue;
-          v = (v + cells_[a]) % cells_[a];
-        } else if (v < 0 || v >= cells_[a]) {
-          continue;
+      if (periodic_[a] && cells_[a] <= 2 * span_) {
+        for (int v = 0; v < cells_[a]; ++v) axis_cells[a][k++] = v;  // every cell, once
+      } else {
+        for (int offset = -span_; offset <= span_; ++offset) {
+          int v = c[a] + offset;
+          if (periodic_[a]) {
+            v = (v + cells_[a]) % cells_[a];
+          } else if (v < 0 || v >= cells_[a]) {
+            continue;
+          }
+          axis_cells[a][k++] = v;
         }
-        axis_cells[a][k++] = v;
       }
       axis_count[a] = k;
     }
@@ -67,6 +71,9 @@ class CellGrid {
     }
   }
 
+  /// Largest span.
+  static constexpr int MAX_SPAN = 3;
+
  private:
   std::array<int, 3> cell_coordinates(const core::Vec3& point) const;
   std::size_t cell_index(const core::Vec3& point) const;
@@ -75,6 +82,7 @@ class CellGrid {
   core::Aabb domain_;
   std::array<bool, 3> periodic_;
   std::array<int, 3> cells_;
+  int span_ = 1;
   core::Vec3 width_;
   core::Vec3 inverse_width_;
   std::vector<std::uint32_t> head_;

@@ -1,34 +1,21 @@
 #pragma once
 
-#include <cassert>
 #include <cstdint>
 #include <vector>
 
 namespace pebblepack::grid {
 
 /// Per-item neighbour lists in one flat pool (DESIGN.md section 4): item i owns the slots
-/// [begin(i), begin(i) + size(i)) of the pool. An entry is a 32-bit word: the neighbour index in
-/// the low 27 bits and a periodic image code (0..26) in the high 5 bits. A list that outgrows
-/// its slots moves to the end of the pool with twice the room; the pool is compacted when more
-/// than half of it is abandoned.
+/// [begin(i), begin(i) + size(i)) of the pool, each holding a neighbour's index. A list that
+/// outgrows its slots moves to the end of the pool with twice the room; the pool is compacted
+/// when more than half of it is abandoned.
 class VerletLists {
  public:
-  /// Largest neighbour index an entry can hold.
-  static constexpr std::uint32_t MAX_ITEMS = (1u << 27) - 1;
-  static constexpr std::uint32_t INDEX_MASK = (1u << 27) - 1;
-  static constexpr int CODE_SHIFT = 27;
+  /// Largest number of items.
+  static constexpr std::uint32_t MAX_ITEMS = 0xfffffffeu;
 
   /// Lists for `item_count` items, each with room for `initial_capacity` entries.
   VerletLists(std::size_t item_count, std::uint32_t initial_capacity);
-
-  /// Entry word for neighbour `index` seen through periodic image `code`.
-  static std::uint32_t entry(std::uint32_t index, std::uint32_t code) {
-    return index | (code << CODE_SHIFT);
-  }
-  /// Neighbour index of an entry word.
-  static std::uint32_t index_of(std::uint32_t word) { return word & INDEX_MASK; }
-  /// Periodic image code of an entry word.
-  static std::uint32_t code_of(std::uint32_t word) { return word >> CODE_SHIFT; }
 
   /// First entry of item i's list.
   const std::uint32_t* begin(std::uint32_t i) const { return pool_.data() + begin_[i]; }
@@ -36,19 +23,20 @@ class VerletLists {
   const std::uint32_t* end(std::uint32_t i) const { return pool_.data() + begin_[i] + size_[i]; }
   /// Number of entries in item i's list.
   std::uint32_t size(std::uint32_t i) const { return size_[i]; }
+  /// Number of items.
+  std::size_t item_count() const { return size_.size(); }
 
-  /// Appends an entry to item i's list.
-  void append(std::uint32_t i, std::uint32_t word) {
+  /// Appends neighbour `j` to item i's list.
+  void append(std::uint32_t i, std::uint32_t j) {
     if (size_[i] == capacity_[i]) grow(i);
-    pool_[begin_[i] + size_[i]++] = word;
+    pool_[begin_[i] + size_[i]++] = j;
   }
-  /// Removes the entry whose neighbour index is `index` from item i's list (order not kept);
-  /// does nothing if there is none.
-  void remove(std::uint32_t i, std::uint32_t index) {
+  /// Removes neighbour `j` from item i's list (order not kept); does nothing if it is absent.
+  void remove(std::uint32_t i, std::uint32_t j) {
     std::uint32_t* first = pool_.data() + begin_[i];
     const std::uint32_t n = size_[i];
     for (std::uint32_t k = 0; k < n; ++k) {
-      if (index_of(first[k]) == index) {
+      if (first[k] == j) {
         first[k] = first[n - 1];
         --size_[i];
         return;

@@ -66,10 +66,18 @@ class IndexedHeap {
     for (;;) {
       const std::uint32_t first = at * ARITY + 1;
       if (first >= n) break;
-      std::uint32_t best = first;
-      const std::uint32_t last = first + ARITY < n ? first + ARITY : n;
-      for (std::uint32_t c = first + 1; c < last; ++c) {
-        if (nodes_[c].key < nodes_[best].key) best = c;
+      std::uint32_t best;
+      if (first + ARITY <= n) {
+        // Full family: a branch-free tournament over the four children.
+        const Node* c = &nodes_[first];
+        const std::uint32_t b01 = c[1].key < c[0].key ? 1u : 0u;
+        const std::uint32_t b23 = c[3].key < c[2].key ? 3u : 2u;
+        best = first + (c[b23].key < c[b01].key ? b23 : b01);
+      } else {
+        best = first;
+        for (std::uint32_t c = first + 1; c < n; ++c) {
+          if (nodes_[c].key < nodes_[best].key) best = c;
+        }
       }
       if (!(nodes_[best].key < moving.key)) break;
       place(at, nodes_[best]);
