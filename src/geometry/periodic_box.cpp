@@ -5,14 +5,15 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace pebblepack::geometry {
 
 namespace {
 void require_positive_edge(double value, const char* axis) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("PeriodicBox: edge L") + axis +
-                                " must be a finite number > 0 (got " + std::to_string(value) +
-                                ")");
+    throw std::invalid_argument(
+        fmt::format("PeriodicBox: edge L{} must be a finite number > 0 (got {})", axis, value));
   }
 }
 }  // namespace

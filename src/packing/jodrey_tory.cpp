@@ -33,7 +33,7 @@ constexpr std::uint32_t NONE = 0xffffffffu;
 /// candidates to test when a list is rebuilt.
 constexpr int GRID_SPAN = 2;
 /// Iterations between progress reports.
-constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 18;
+constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 /// 2^64 and 2^-64: a box edge is 2^64 position units.
 constexpr double TWO_64 = 18446744073709551616.0;
 constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
@@ -277,7 +277,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   // r~_out(0) gives phi_n = 1 unless the caller fixes it.
   initial_outer_ = outer_radius_scale > 0.0 ? outer_radius_scale : std::cbrt(1.0 / volume_factor_);
   outer_ = initial_outer_;
-  initial_nominal_ = nominal();
+  initial_nominal_ = outer_radius_scale > 0.0 ? nominal() : 1.0;  // 1 by definition, not rounding
   skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
   half_skin2_ = 0.25 * skin_ * skin_;
 
@@ -523,19 +523,21 @@ Packing JodreyToryState::finish() const {
   std::vector<Vec3> centres(n);
   for (std::uint32_t i = 0; i < n; ++i) centres[i] = box_->wrap(position(i));
 
-  // The tracked minimum covers every pair closer than r~_out; pairs beyond it are not tracked,
-  // so take the final r~_in from all pairs within a little more than the outer contact range,
-  // measured on the centres as they will be written.
-  const double search_scale = outer_ * (1.0 + 1e-6);
-  double inner = search_scale;
+  // The tracked minimum is exact for pairs closer than r~_out; other pairs are not tracked, and
+  // at the end the last contraction step can leave r~_in above r~_out. So take the final r~_in
+  // as the minimum of Eq. 2 over all pairs within the tracked minimum (f <= 1, so a search
+  // distance of twice that scale covers them), measured on the centres as they will be written.
+  const double tracked = inner();
+  const double search_scale = std::isfinite(tracked) ? tracked : outer_;
+  double final_inner = search_scale;
   grid::for_each_close_pair(centres, box_->bounding_box(), {true, true, true},
                             2.0 * search_scale, [&](std::uint32_t i, std::uint32_t j, double d) {
-                              inner = std::min(inner, d / (spheres_[i].f + spheres_[j].f));
+                              final_inner = std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
                             });
 
   Packing packing;
   const double d_max = *std::max_element(diameters_.begin(), diameters_.end());
-  packing.length_scale = d_max / (2.0 * inner);  // a sphere with f = 1 gets diameter d_max
+  packing.length_scale = d_max / (2.0 * final_inner);  // a sphere with f = 1 gets diameter d_max
   packing.centres.resize(n);
   packing.radii.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -551,7 +553,7 @@ Packing JodreyToryState::finish() const {
   packing.status = PackingStatus::converged;
   packing.iterations = iterations_;
   packing.initial_nominal_packing_fraction = initial_nominal_;
-  packing.inner_radius_scale = inner;
+  packing.inner_radius_scale = final_inner;
   packing.outer_radius_scale = outer_;
   packing.max_relative_overlap = verify_no_overlap(packing.centres, packing.radii, *physical_box);
   return packing;

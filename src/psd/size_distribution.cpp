@@ -1,5 +1,6 @@
 #include "pebblepack/psd/size_distribution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -38,8 +39,16 @@ std::vector<double> binary_diameters(std::size_t count, double large_diameter,
   const double vl = large_diameter * large_diameter * large_diameter;
   const double vs = small_diameter * small_diameter * small_diameter;
   const double exact = phi * static_cast<double>(count) * vs / ((1.0 - phi) * vl + phi * vs);
-  auto large_count = static_cast<std::size_t>(std::llround(exact));
-  if (large_count > count) large_count = count;
+  // The share is not linear in N_L, so rounding `exact` is not enough: take whichever of its
+  // two neighbouring whole counts gives the share closer to phi_L (the lower one on a tie).
+  auto share = [&](std::size_t large) {
+    const double l = static_cast<double>(large) * vl;
+    return l / (l + static_cast<double>(count - large) * vs);
+  };
+  const auto below = std::min(count, static_cast<std::size_t>(std::floor(exact)));
+  const std::size_t above = std::min(count, below + 1);
+  const std::size_t large_count =
+      std::abs(share(above) - phi) < std::abs(share(below) - phi) ? above : below;
   std::vector<double> diameters(count, small_diameter);
   for (std::size_t i = 0; i < large_count; ++i) diameters[i] = large_diameter;
   return diameters;

@@ -22,6 +22,9 @@ class JodreyToryState;
 /// given and the final packing is scaled so that the spheres have the requested diameters.
 class JodreyTory {
  public:
+  /// Typical memory the engine holds per sphere (bytes), for estimates before a run.
+  static constexpr std::size_t BYTES_PER_SPHERE = 400;
+
   /// Sets up a run: `diameters` are the requested physical diameters (their ratios are the size
   /// factors f_I = d_I / d_max), start positions are drawn uniformly from `container` with the
   /// seed of `parameters`.

@@ -11,7 +11,8 @@ std::vector<double> equal_diameters(std::size_t count, double diameter);
 /// A binary mixture of `count` spheres: large spheres of `large_diameter` and small spheres of
 /// `small_diameter`, with the number of large spheres N_L chosen so that their share of the total
 /// sphere volume is as close to `large_volume_fraction` (phi_L of the paper) as whole spheres
-/// allow: N_L = round(phi_L N d_S^3 / ((1 - phi_L) d_L^3 + phi_L d_S^3)). Large spheres come first.
+/// allow: N_L is the whole number next to phi_L N d_S^3 / ((1 - phi_L) d_L^3 + phi_L d_S^3) whose
+/// volume share is nearer phi_L. Large spheres come first.
 std::vector<double> binary_diameters(std::size_t count, double large_diameter,
                                      double small_diameter, double large_volume_fraction);
 

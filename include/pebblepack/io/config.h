@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pebblepack/packing/jodrey_tory_parameters.h"
+
+namespace pebblepack::io {
+
+/// The `[container]` section of a pack config.
+struct ContainerConfig {
+  std::string shape = "periodic_box";  ///< shape name; only "periodic_box" is supported so far
+};
+
+/// The `[particles]` section as understood, echoed to summary.json.
+struct SizeDistributionConfig {
+  std::string kind;                      ///< "mono", "binary" or "file"
+  std::size_t count = 0;                 ///< number of spheres N
+  std::vector<double> diameters;         ///< distinct diameters, largest first (see `kind`)
+  std::vector<std::size_t> counts;       ///< number of spheres of each of `diameters`
+  std::vector<double> volume_fractions;  ///< realised share of the sphere volume
+  std::vector<double> requested_volume_fractions;  ///< binary: the fractions asked for
+  std::filesystem::path file;                      ///< kind "file": the diameters file as resolved
+};
+
+/// A validated `pebblepack pack` configuration (TOML file plus `--set` overrides).
+struct PackConfig {
+  std::filesystem::path source;                    ///< the config file read
+  std::vector<std::string> overrides;              ///< the `--set section.key=value` texts applied
+  ContainerConfig container;                       ///< container specification
+  SizeDistributionConfig size_distribution;        ///< what the diameters were made from
+  std::vector<double> diameters;                   ///< physical diameter of every sphere, in order
+  packing::JodreyToryParameters jodrey_tory;       ///< algorithm parameters (validated)
+  std::filesystem::path output_directory = "out";  ///< relative to the working directory
+};
+
+/// Reads the TOML file `path`, applies `overrides` (each "section.key=value", the value parsed
+/// as a TOML value or else taken as a string) and validates everything. Relative paths inside
+/// the file (particles.diameters_file) are taken relative to the file's folder.
+/// Throws std::invalid_argument naming the file, key, rule and offending value.
+PackConfig read_pack_config(const std::filesystem::path& path,
+                            const std::vector<std::string>& overrides = {});
+
+/// As read_pack_config, for config text already in memory; `source` names it in messages and
+/// its folder anchors relative paths.
+PackConfig parse_pack_config(std::string_view text, const std::filesystem::path& source,
+                             const std::vector<std::string>& overrides = {});
+
+/// Levenshtein edit distance between `a` and `b` (insertions, deletions, substitutions).
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+}  // namespace pebblepack::io

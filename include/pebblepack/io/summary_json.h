@@ -1,0 +1,27 @@
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+#include "pebblepack/io/config.h"
+#include "pebblepack/packing/packing.h"
+
+namespace pebblepack::io {
+
+/// Writes summary.json (DESIGN.md section 2) for a finished run of `config`: version, inputs,
+/// N, final packing fraction, radius scales, iterations, `wall_seconds`, status and box edges.
+/// Numbers have 17 significant digits; a non-finite number throws std::domain_error.
+void write_summary_json(std::ostream& out, const PackConfig& config,
+                        const packing::Packing& packing, double wall_seconds);
+
+/// Writes summary.json to `path` atomically (temporary file, then rename).
+void write_summary_json(const std::filesystem::path& path, const PackConfig& config,
+                        const packing::Packing& packing, double wall_seconds);
+
+/// `text` as a JSON string literal, quotes included: `"`, `\` and control characters escaped,
+/// invalid UTF-8 bytes replaced by U+FFFD.
+std::string json_string(std::string_view text);
+
+}  // namespace pebblepack::io

@@ -1,0 +1,252 @@
+#include "pebblepack/io/summary_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "pebblepack/io/atomic_file.h"
+
+namespace pebblepack::io {
+
+namespace {
+
+/// A minimal JSON emitter: objects one member per line, arrays on one line. The caller is
+/// trusted to nest correctly (this file is its only user).
+class JsonWriter {
+ public:
+  void begin_object() { open('{'); }
+  void end_object() { close('}'); }
+  void begin_array() { open('['); }
+  void end_array() { close(']'); }
+
+  void key(std::string_view name) {
+    separate();
+    text_ += json_string(name);
+    text_ += ": ";
+    after_key_ = true;
+  }
+
+  void value(std::string_view s) {
+    separate();
+    text_ += json_string(s);
+  }
+  void value(const char* s) { value(std::string_view(s)); }
+  void value(std::uint64_t n) {
+    separate();
+    fmt::format_to(std::back_inserter(text_), "{}", n);
+  }
+  void value(double x, std::string_view name) {
+    if (!std::isfinite(x)) {
+      throw std::domain_error(fmt::format("summary.json: {} is not finite ({})", name, x));
+    }
+    separate();
+    fmt::format_to(std::back_inserter(text_), "{:.17g}", x);
+  }
+
+  void member(std::string_view name, std::string_view s) {
+    key(name);
+    value(s);
+  }
+  void member(std::string_view name, std::uint64_t n) {
+    key(name);
+    value(n);
+  }
+  void member(std::string_view name, double x) {
+    key(name);
+    value(x, name);
+  }
+  void member(std::string_view name, const std::vector<double>& xs) {
+    key(name);
+    begin_array();
+    for (double x : xs) value(x, name);
+    end_array();
+  }
+  void member(std::string_view name, const std::vector<std::size_t>& ns) {
+    key(name);
+    begin_array();
+    for (std::size_t n : ns) value(static_cast<std::uint64_t>(n));
+    end_array();
+  }
+
+  /// The document, with a final newline.
+  std::string finish() { return text_ + "\n"; }
+
+ private:
+  struct Level {
+    bool object;
+    bool empty = true;
+  };
+
+  void open(char bracket) {
+    separate();
+    text_ += bracket;
+    levels_.push_back({bracket == '{'});
+  }
+  void close(char bracket) {
+    const Level level = levels_.back();
+    levels_.pop_back();
+    if (level.object && !level.empty) newline();
+    text_ += bracket;
+  }
+  /// Puts the comma and line break (objects) or space (arrays) before the next item.
+  void separate() {
+    if (after_key_) {
+      after_key_ = false;
+      return;
+    }
+    if (levels_.empty()) return;
+    Level& level = levels_.back();
+    if (!level.empty) text_ += level.object ? "," : ", ";
+    if (level.object) newline();
+    level.empty = false;
+  }
+  void newline() {
+    text_ += '\n';
+    text_.append(2 * levels_.size(), ' ');
+  }
+
+  std::string text_;
+  std::vector<Level> levels_;
+  bool after_key_ = false;
+};
+
+/// Length of the valid UTF-8 sequence starting at `s[i]`, or 0 if it is not valid.
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = byte(i);
+  std::size_t length = 0;
+  if (lead >= 0xC2 && lead <= 0xDF) {
+    length = 2;
+  } else if (lead >= 0xE0 && lead <= 0xEF) {
+    length = 3;
+  } else if (lead >= 0xF0 && lead <= 0xF4) {
+    length = 4;
+  } else {
+    return 0;
+  }
+  if (i + length > s.size()) return 0;
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+  }
+  // Reject overlong forms, surrogates and code points beyond U+10FFFF.
+  const unsigned char second = byte(i + 1);
+  if (lead == 0xE0 && second < 0xA0) return 0;
+  if (lead == 0xED && second > 0x9F) return 0;
+  if (lead == 0xF0 && second < 0x90) return 0;
+  if (lead == 0xF4 && second > 0x8F) return 0;
+  return length;
+}
+
+}  // namespace
+
+std::string json_string(std::string_view text) {
+  std::string out = "\"";
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '"') {
+      out += "\\\"";
+    } else if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7F) {
+      fmt::format_to(std::back_inserter(out), "\\u{:04x}", static_cast<unsigned>(c));
+    } else if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else {
+      const std::size_t length = utf8_length(text, i);
+      if (length == 0) {
+        out += "\\ufffd";
+        ++i;
+        continue;
+      }
+      out.append(text.substr(i, length));
+      i += length;
+      continue;
+    }
+    ++i;
+  }
+  out += '"';
+  return out;
+}
+
+void write_summary_json(std::ostream& out, const PackConfig& config,
+                        const packing::Packing& packing, double wall_seconds) {
+  const auto edges = [&]() {
+    return std::vector<double>{packing.box_edges.x, packing.box_edges.y, packing.box_edges.z};
+  };
+  const SizeDistributionConfig& psd = config.size_distribution;
+
+  JsonWriter json;
+  json.begin_object();
+  json.member("pebblepack_version", PEBBLEPACK_VERSION);
+
+  json.key("inputs");
+  json.begin_object();
+  json.member("config_file", config.source.string());
+  json.key("overrides");
+  json.begin_array();
+  for (const std::string& o : config.overrides) json.value(o);
+  json.end_array();
+  json.key("container");
+  json.begin_object();
+  json.member("shape", config.container.shape);
+  if (config.container.shape == "periodic_box") json.member("box_edges", edges());
+  json.end_object();
+  json.key("size_distribution");
+  json.begin_object();
+  json.member("kind", psd.kind);
+  if (psd.kind == "file") json.member("file", psd.file.string());
+  json.member("count", static_cast<std::uint64_t>(psd.count));
+  if (!psd.diameters.empty()) {
+    json.member("diameters", psd.diameters);
+    json.member("counts", psd.counts);
+    json.member("volume_fractions", psd.volume_fractions);
+  } else if (!config.diameters.empty()) {
+    const auto [lo, hi] = std::minmax_element(config.diameters.begin(), config.diameters.end());
+    json.member("min_diameter", *lo);
+    json.member("max_diameter", *hi);
+  }
+  if (!psd.requested_volume_fractions.empty()) {
+    json.member("requested_volume_fractions", psd.requested_volume_fractions);
+  }
+  json.end_object();
+  json.member("contraction_rate", config.jodrey_tory.contraction_rate);
+  json.member("move_exponent", static_cast<std::uint64_t>(config.jodrey_tory.move_exponent));
+  json.member("seed", static_cast<std::uint64_t>(config.jodrey_tory.seed));
+  json.end_object();
+
+  json.member("N", static_cast<std::uint64_t>(packing.centres.size()));
+  json.member("packing_fraction", packing.packing_fraction);
+  json.member("initial_nominal_packing_fraction", packing.initial_nominal_packing_fraction);
+  json.member("inner_radius_scale", packing.inner_radius_scale);
+  json.member("outer_radius_scale", packing.outer_radius_scale);
+  json.member("length_scale", packing.length_scale);
+  json.member("iterations", static_cast<std::uint64_t>(packing.iterations));
+  json.member("wall_seconds", wall_seconds);
+  json.member("status", packing::to_string(packing.status));
+  json.member("max_relative_overlap", packing.max_relative_overlap);
+  json.member("container_volume", packing.container_volume);
+  json.member("box_edges", edges());
+  json.end_object();
+
+  const std::string text = json.finish();
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
+void write_summary_json(const std::filesystem::path& path, const PackConfig& config,
+                        const packing::Packing& packing, double wall_seconds) {
+  write_file_atomically(
+      path, [&](std::ostream& out) { write_summary_json(out, config, packing, wall_seconds); });
+}
+
+}  // namespace pebblepack::io

@@ -1,0 +1,2 @@
+pebblepack_add_test(test_cli SOURCES test_cli.cpp LIBS pebblepack_io GTest::gmock)
+add_dependencies(test_cli pebblepack_cli)

@@ -1,0 +1,439 @@
+// Tests of the neighbour search (grid/): CellGrid::for_each_near and for_each_close_pair against
+// brute force over all pairs with minimum-image distances (cubic and non-cubic periodic boxes,
+// one or two cells along an axis, walled axes, unwrapped points, items moved with
+// CellGrid::move, finer cells searched over larger blocks), and VerletLists against a
+// vector-of-multisets reference under random operations.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "pebblepack/core/aabb.h"
+#include "pebblepack/core/random.h"
+#include "pebblepack/grid/cell_grid.h"
+#include "pebblepack/grid/close_pairs.h"
+#include "pebblepack/grid/verlet_lists.h"
+
+namespace {
+
+using pebblepack::core::Aabb;
+using pebblepack::core::make_random_engine;
+using pebblepack::core::RandomEngine;
+using pebblepack::core::uniform01;
+using pebblepack::core::uniform_index;
+using pebblepack::core::Vec3;
+using pebblepack::grid::CellGrid;
+using pebblepack::grid::for_each_close_pair;
+using pebblepack::grid::VerletLists;
+
+using Periodic = std::array<bool, 3>;
+
+/// Separation b - a, reduced to the nearest image along periodic axes by brute force over
+/// shifts of up to `max_periods` periods (independent of the library's rounding).
+Vec3 separation(const Vec3& a, const Vec3& b, const Aabb& domain, Periodic periodic,
+                int max_periods = 6) {
+  Vec3 d = b - a;
+  const Vec3 edges = domain.extent();
+  for (int ax = 0; ax < 3; ++ax) {
+    if (!periodic[ax]) continue;
+    double best = d[ax];
+    for (int k = -max_periods; k <= max_periods; ++k) {
+      const double c = d[ax] + k * edges[ax];
+      if (std::abs(c) < std::abs(best)) best = c;
+    }
+    d[ax] = best;
+  }
+  return d;
+}
+
+double distance(const Vec3& a, const Vec3& b, const Aabb& domain, Periodic periodic,
+                int max_periods = 6) {
+  return pebblepack::core::norm(separation(a, b, domain, periodic, max_periods));
+}
+
+/// Random point in `domain`, or up to `spill` periods outside it along each axis.
+Vec3 random_point(RandomEngine& engine, const Aabb& domain, double spill = 0.0) {
+  Vec3 p;
+  const Vec3 e = domain.extent();
+  for (int ax = 0; ax < 3; ++ax) {
+    p[ax] = domain.lower[ax] + e[ax] * ((1.0 + 2.0 * spill) * uniform01(engine) - spill);
+  }
+  return p;
+}
+
+/// Checks for_each_near(query): no item twice, every item within `cutoff` (the grid's reach)
+/// included, and every item reported lies within span + 1 cell widths along each axis (the
+/// block of (2 span + 1)^3 cells, not the whole grid).
+void check_near(const CellGrid& grid, const std::vector<Vec3>& points, const Vec3& query,
+                const Aabb& domain, Periodic periodic, double cutoff, int span) {
+  std::vector<int> seen(points.size(), 0);
+  grid.for_each_near(query, [&](std::uint32_t item) {
+    ASSERT_LT(item, points.size());
+    ++seen[item];
+  });
+  const Vec3 width = grid.cell_width();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    ASSERT_LE(seen[k], 1) << "item " << k << " reported twice";
+    const Vec3 d = separation(query, points[k], domain, periodic);
+    if (pebblepack::core::norm(d) < cutoff) {
+      ASSERT_EQ(seen[k], 1) << "item " << k << " at distance " << pebblepack::core::norm(d)
+                            << " < " << cutoff << " missed";
+    }
+    if (seen[k] == 1) {
+      for (int ax = 0; ax < 3; ++ax) {
+        // Walled axes clamp outside points into border cells, so only periodic axes and points
+        // inside the domain give this bound.
+        const bool inside = points[k][ax] >= domain.lower[ax] && points[k][ax] <= domain.upper[ax] &&
+                            query[ax] >= domain.lower[ax] && query[ax] <= domain.upper[ax];
+        if (periodic[ax] || inside) {
+          ASSERT_LT(std::abs(d[ax]), (span + 1) * width[ax] * (1.0 + 1e-12))
+              << "item " << k << " outside the block of cells along axis " << ax;
+        }
+      }
+    }
+  }
+}
+
+struct GridCase {
+  Vec3 edges;
+  Periodic periodic;
+  double cutoff;  ///< the grid's reach
+  std::size_t count;
+  double spill;  ///< how far outside the domain points may lie, in periods
+  int span = 1;  ///< the block searched is (2 span + 1)^3 cells
+};
+
+class CellGridCases : public ::testing::TestWithParam<GridCase> {};
+
+TEST_P(CellGridCases, ForEachNearFindsEveryItemWithinTheCellWidthOnce) {
+  const GridCase c = GetParam();
+  const Aabb domain{{-0.5, 0.25, 2.0}, Vec3{-0.5, 0.25, 2.0} + c.edges};
+  RandomEngine engine = make_random_engine(101);
+  std::vector<Vec3> points;
+  CellGrid grid(domain, c.periodic, c.cutoff, c.count, c.span);
+  for (std::uint32_t k = 0; k < c.count; ++k) {
+    points.push_back(random_point(engine, domain, c.spill));
+    grid.insert(k, points.back());
+  }
+  for (int ax = 0; ax < 3; ++ax) {
+    ASSERT_GE(grid.cell_width()[ax] * c.span, c.cutoff * (1.0 - 1e-12)) << "axis " << ax;
+    ASSERT_NEAR(grid.cell_width()[ax] * grid.cells_per_axis()[ax], c.edges[ax], 1e-12 * c.edges[ax]);
+  }
+  for (std::size_t q = 0; q < 300; ++q) {
+    const Vec3 query = q < c.count ? points[q] : random_point(engine, domain, c.spill);
+    check_near(grid, points, query, domain, c.periodic, c.cutoff, c.span);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
+TEST_P(CellGridCases, ForEachNearStaysExactAfterMoves) {
+  const GridCase c = GetParam();
+  const Aabb domain{{-0.5, 0.25, 2.0}, Vec3{-0.5, 0.25, 2.0} + c.edges};
+  RandomEngine engine = make_random_engine(202);
+  std::vector<Vec3> points;
+  CellGrid grid(domain, c.periodic, c.cutoff, c.count, c.span);
+  for (std::uint32_t k = 0; k < c.count; ++k) {
+    points.push_back(random_point(engine, domain, c.spill));
+    grid.insert(k, points.back());
+  }
+  for (int round = 0; round < 20; ++round) {
+    // Move a third of the items: some by small steps (often the same cell), some anywhere.
+    for (std::size_t m = 0; m < c.count / 3; ++m) {
+      const auto k = static_cast<std::uint32_t>(uniform_index(engine, c.count));
+      if (uniform01(engine) < 0.5) {
+        for (int ax = 0; ax < 3; ++ax) points[k][ax] += (uniform01(engine) - 0.5) * c.cutoff;
+      } else {
+        points[k] = random_point(engine, domain, c.spill);
+      }
+      grid.move(k, points[k]);
+    }
+    for (std::size_t q = 0; q < 40; ++q) {
+      check_near(grid, points, points[uniform_index(engine, c.count)], domain, c.periodic,
+                 c.cutoff, c.span);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+}
+
+class ClosePairCases : public ::testing::TestWithParam<GridCase> {};
+
+TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
+  const GridCase c = GetParam();
+  // for_each_close_pair needs the cutoff below half of every periodic edge.
+  for (int ax = 0; ax < 3; ++ax) {
+    ASSERT_TRUE(!c.periodic[ax] || c.cutoff < 0.5 * c.edges[ax]) << "bad test case";
+  }
+  const Aabb domain{{-0.5, 0.25, 2.0}, Vec3{-0.5, 0.25, 2.0} + c.edges};
+  RandomEngine engine = make_random_engine(303);
+  std::vector<Vec3> points;
+  for (std::size_t k = 0; k < c.count; ++k) points.push_back(random_point(engine, domain, c.spill));
+
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> expected;
+  for (std::uint32_t i = 0; i < c.count; ++i) {
+    for (std::uint32_t j = i + 1; j < c.count; ++j) {
+      const double d = distance(points[i], points[j], domain, c.periodic);
+      if (d < c.cutoff) expected[{i, j}] = d;
+    }
+  }
+  ASSERT_GT(expected.size(), 10u) << "test case too sparse to mean anything";
+
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> times;
+  for_each_close_pair(points, domain, c.periodic, c.cutoff,
+                      [&](std::uint32_t i, std::uint32_t j, double d) {
+                        EXPECT_LT(i, j);
+                        const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+                        ++times[key];
+                        const auto it = expected.find(key);
+                        if (it == expected.end()) {
+                          ADD_FAILURE() << "pair " << i << "," << j << " at " << d
+                                        << " is not within the cutoff";
+                        } else {
+                          EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
+                        }
+                      });
+  for (const auto& [key, d] : expected) {
+    EXPECT_EQ(times[key], 1) << "pair " << key.first << "," << key.second << " at distance " << d;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Boxes, CellGridCases,
+    ::testing::Values(
+        // Cubic periodic box, 10 cells per axis.
+        GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
+        // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
+        GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
+        // Three cells along x, two along z.
+        GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
+        // Unwrapped points up to two periods outside the box.
+        GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
+        // Mixed periodic and walled axes, points inside.
+        GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
+        // All axes walled, points spilling outside into the border cells.
+        GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
+        // Cells wider than half the edge: one cell along y, two along z (for_each_near only).
+        GridCase{{1.0, 0.3, 0.5}, {true, true, true}, 0.2, 600, 0.0},
+        // Finer cells, searched over 5^3 and 7^3 blocks: 20 x 10 x 5 cells with span 2, and
+        // 5 cells (fewer than 2 span + 1 = 7) along z with span 3.
+        GridCase{{1.0, 0.5, 0.25}, {true, true, true}, 0.1, 1500, 0.0, 2},
+        GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
+        GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}));
+
+INSTANTIATE_TEST_SUITE_P(
+    Boxes, ClosePairCases,
+    ::testing::Values(
+        // Cubic periodic box, 10 cells per axis.
+        GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
+        // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
+        GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
+        // Three cells along x, two along z.
+        GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
+        // Unwrapped points up to two periods outside the box.
+        GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
+        // Mixed periodic and walled axes.
+        GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
+        // All axes walled, points spilling outside into the border cells.
+        GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
+        // A cutoff just below half of the shortest edge (two cells along it).
+        GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}));
+
+TEST(CellGrid, OneOrTwoCellsAlongEveryAxisVisitEachItemExactlyOnce) {
+  // With fewer than three cells per periodic axis the 3x3x3 block is the whole grid: every item
+  // must be visited exactly once from any point, also after moves.
+  for (const double width : {0.6, 0.4}) {  // 1 and 2 cells per axis of a unit box
+    const Aabb domain{{0, 0, 0}, {1, 1, 1}};
+    CellGrid grid(domain, {true, true, true}, width, 100);
+    const int expected_cells = width > 0.5 ? 1 : 2;
+    for (int ax = 0; ax < 3; ++ax) ASSERT_EQ(grid.cells_per_axis()[ax], expected_cells);
+    RandomEngine engine = make_random_engine(404);
+    std::vector<Vec3> points;
+    for (std::uint32_t k = 0; k < 100; ++k) {
+      points.push_back(random_point(engine, domain, 1.0));
+      grid.insert(k, points.back());
+    }
+    for (int round = 0; round < 50; ++round) {
+      const auto k = static_cast<std::uint32_t>(uniform_index(engine, 100));
+      points[k] = random_point(engine, domain, 1.0);
+      grid.move(k, points[k]);
+      std::vector<int> seen(100, 0);
+      grid.for_each_near(random_point(engine, domain, 1.0), [&](std::uint32_t i) { ++seen[i]; });
+      for (int i = 0; i < 100; ++i) ASSERT_EQ(seen[i], 1) << "item " << i << ", round " << round;
+    }
+  }
+}
+
+TEST(CellGrid, PointOnTheUpperFaceOfAPeriodicAxisWrapsToTheFirstCell) {
+  const Aabb domain{{0, 0, 0}, {1, 1, 1}};
+  CellGrid grid(domain, {true, true, true}, 0.1, 2);
+  grid.insert(0, {1.0, 1.0, 1.0});   // the same point as the origin
+  grid.insert(1, {0.55, 0.55, 0.55});  // far from both
+  std::vector<std::uint32_t> seen;
+  grid.for_each_near({0.01, 0.01, 0.01}, [&](std::uint32_t i) { seen.push_back(i); });
+  EXPECT_EQ(seen, std::vector<std::uint32_t>{0});
+}
+
+TEST(CellGrid, AtMostTwoSpanCellsAlongAPeriodicAxisAreEachVisitedOnce) {
+  // Span 2 on a unit box with reach 0.5: 4 cells per axis, fewer than the 5 of a block.
+  const Aabb domain{{0, 0, 0}, {1, 1, 1}};
+  CellGrid grid(domain, {true, true, true}, 0.5, 64, 2);
+  for (int ax = 0; ax < 3; ++ax) ASSERT_EQ(grid.cells_per_axis()[ax], 4);
+  RandomEngine engine = make_random_engine(405);
+  for (std::uint32_t k = 0; k < 64; ++k) grid.insert(k, random_point(engine, domain, 0.5));
+  for (int q = 0; q < 20; ++q) {
+    std::vector<int> seen(64, 0);
+    grid.for_each_near(random_point(engine, domain, 0.5), [&](std::uint32_t i) { ++seen[i]; });
+    for (int i = 0; i < 64; ++i) ASSERT_EQ(seen[i], 1) << "item " << i;
+  }
+}
+
+TEST(CellGrid, RejectsInvalidReachSpanAndDomain) {
+  const Aabb domain{{0, 0, 0}, {1, 1, 1}};
+  EXPECT_THROW(CellGrid(domain, {true, true, true}, 0.1, 1, 0), std::invalid_argument);
+  EXPECT_THROW(CellGrid(domain, {true, true, true}, 0.1, 1, CellGrid::MAX_SPAN + 1),
+               std::invalid_argument);
+  EXPECT_THROW(CellGrid(domain, {true, true, true}, 0.0, 1), std::invalid_argument);
+  EXPECT_THROW(CellGrid(domain, {true, true, true}, -1.0, 1), std::invalid_argument);
+  EXPECT_THROW(CellGrid(domain, {true, true, true}, std::nan(""), 1), std::invalid_argument);
+  EXPECT_THROW(CellGrid({{0, 0, 0}, {1, 0, 1}}, {true, true, true}, 0.1, 1), std::invalid_argument);
+}
+
+TEST(CellGrid, TinyCellWidthIsCappedButCellsStayAtLeastThatWide) {
+  const Aabb domain{{0, 0, 0}, {1, 1, 1}};
+  const CellGrid grid(domain, {true, true, true}, 1e-6, 1);
+  std::size_t total = 1;
+  for (int ax = 0; ax < 3; ++ax) {
+    EXPECT_GE(grid.cell_width()[ax], 1e-6);
+    total *= static_cast<std::size_t>(grid.cells_per_axis()[ax]);
+  }
+  EXPECT_LE(total, std::size_t{1} << 24);
+}
+
+// --- VerletLists -------------------------------------------------------------------------
+
+TEST(VerletLists, StartEmpty) {
+  const VerletLists lists(10, 4);
+  for (std::uint32_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(lists.size(i), 0u);
+    EXPECT_EQ(lists.begin(i), lists.end(i));
+  }
+  EXPECT_EQ(lists.total_entries(), 0u);
+  EXPECT_GT(lists.memory_bytes(), 0u);
+}
+
+TEST(VerletLists, RejectsTooManyItemsOrSlots) {
+  EXPECT_THROW(VerletLists(std::size_t{VerletLists::MAX_ITEMS} + 1, 1), std::invalid_argument);
+  // 2^20 items x 2^12 slots = 2^32 entries: more than the pool can index.
+  EXPECT_THROW(VerletLists(std::size_t{1} << 20, 1u << 12), std::length_error);
+}
+
+/// Compares every list with the reference.
+void expect_same_contents(const VerletLists& lists,
+                          const std::vector<std::multiset<std::uint32_t>>& reference) {
+  std::size_t total = 0;
+  for (std::uint32_t i = 0; i < reference.size(); ++i) {
+    ASSERT_EQ(lists.size(i), reference[i].size()) << "list " << i;
+    ASSERT_EQ(static_cast<std::size_t>(lists.end(i) - lists.begin(i)), reference[i].size());
+    const std::multiset<std::uint32_t> got(lists.begin(i), lists.end(i));
+    ASSERT_EQ(got, reference[i]) << "list " << i;
+    total += reference[i].size();
+  }
+  ASSERT_EQ(lists.total_entries(), total);
+}
+
+TEST(VerletLists, RandomOperationsKeepExactContents) {
+  // Append (duplicates allowed: remove then takes one copy), remove present and absent
+  // neighbours, clear; lists grow far past their initial capacity of 2.
+  constexpr std::uint32_t ITEMS = 60;
+  VerletLists lists(ITEMS, 2);
+  ASSERT_EQ(lists.item_count(), ITEMS);
+  std::vector<std::multiset<std::uint32_t>> reference(ITEMS);
+  RandomEngine engine = make_random_engine(606);
+  std::size_t largest = 0;
+  for (int op = 0; op < 40'000; ++op) {
+    const auto i = static_cast<std::uint32_t>(uniform_index(engine, ITEMS));
+    const double u = uniform01(engine);
+    if (u < 0.62) {
+      // Mostly distinct neighbours, sometimes a repeat.
+      const auto j = static_cast<std::uint32_t>(uniform_index(engine, uniform01(engine) < 0.1 ? 20 : 5000));
+      lists.append(i, j);
+      reference[i].insert(j);
+    } else if (u < 0.95) {
+      std::uint32_t j;
+      if (!reference[i].empty() && uniform01(engine) < 0.8) {
+        auto it = reference[i].begin();
+        std::advance(it, static_cast<long>(uniform_index(engine, reference[i].size())));
+        j = *it;
+      } else {
+        j = 5000 + static_cast<std::uint32_t>(uniform_index(engine, 100));  // never present
+      }
+      lists.remove(i, j);
+      const auto found = reference[i].find(j);
+      if (found != reference[i].end()) reference[i].erase(found);
+    } else if (u < 0.953) {
+      lists.clear(i);
+      reference[i].clear();
+    }
+    largest = std::max(largest, reference[i].size());
+    if (op % 500 == 0) {
+      expect_same_contents(lists, reference);
+      if (::testing::Test::HasFatalFailure()) return;
+    } else {
+      const std::multiset<std::uint32_t> got(lists.begin(i), lists.end(i));
+      ASSERT_EQ(got, reference[i]) << "list " << i << " after op " << op;
+    }
+  }
+  expect_same_contents(lists, reference);
+  EXPECT_GT(largest, 32u) << "lists should have grown several times past their capacity";
+}
+
+TEST(VerletLists, GrowingOneListLeavesTheOthersIntact) {
+  constexpr std::uint32_t ITEMS = 500;
+  VerletLists lists(ITEMS, 1);
+  std::vector<std::multiset<std::uint32_t>> reference(ITEMS);
+  for (std::uint32_t i = 0; i < ITEMS; ++i) {
+    lists.append(i, i + 1);
+    reference[i].insert(i + 1);
+  }
+  // Grow the lists in turn to ~40 entries, interleaved, so lists relocate behind each other.
+  for (std::uint32_t round = 0; round < 40; ++round) {
+    for (std::uint32_t i = 0; i < ITEMS; i += 1 + round % 3) {
+      lists.append(i, 1000 + round * 7 + i % 5);
+      reference[i].insert(1000 + round * 7 + i % 5);
+    }
+  }
+  expect_same_contents(lists, reference);
+}
+
+TEST(VerletLists, RemoveTakesOneCopyOfTheNeighbour) {
+  VerletLists lists(3, 4);
+  lists.append(1, 7);
+  lists.append(1, 9);
+  lists.append(1, 4);
+  lists.append(1, 9);
+  lists.remove(1, 9);
+  EXPECT_EQ(std::multiset<std::uint32_t>(lists.begin(1), lists.end(1)),
+            (std::multiset<std::uint32_t>{7, 4, 9}));
+  lists.remove(1, 9);
+  EXPECT_EQ(std::multiset<std::uint32_t>(lists.begin(1), lists.end(1)),
+            (std::multiset<std::uint32_t>{7, 4}));
+  lists.remove(1, 8);  // absent: no change
+  EXPECT_EQ(lists.size(1), 2u);
+  lists.remove(0, 7);  // another list: no change
+  EXPECT_EQ(lists.size(1), 2u);
+  EXPECT_EQ(lists.size(0), 0u);
+  lists.clear(1);
+  EXPECT_EQ(lists.size(1), 0u);
+  lists.append(1, 2);
+  EXPECT_EQ(*lists.begin(1), 2u);
+  EXPECT_EQ(lists.total_entries(), 1u);
+}
+
+}  // namespace
