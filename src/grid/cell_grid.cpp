@@ -52,15 +52,19 @@ CellGrid::CellGrid(const core::Aabb& domain, std::array<bool, 3> periodic, doubl
 std::array<int, 3> CellGrid::cell_coordinates(const core::Vec3& point) const {
   std::array<int, 3> c;
   for (int a = 0; a < 3; ++a) {
-    const double t = std::floor((point[a] - domain_.lower[a]) * inverse_width_[a]);
-    if (periodic_[a]) {
-      // fmod-free wrap: t may lie a few periods away for unwrapped coordinates.
-      const double n = cells_[a];
-      double w = t - n * std::floor(t / n);
+    const double t = (point[a] - domain_.lower[a]) * inverse_width_[a];
+    const int n = cells_[a];
+    // The common case, a point inside the domain, costs one truncation; only points outside it
+    // (periodic: a whole number of periods away) take the slow path.
+    if (t >= 0.0 && t < n) {
+      c[a] = std::min(static_cast<int>(t), n - 1);
+    } else if (periodic_[a]) {
+      const double cell = std::floor(t);
+      double w = cell - n * std::floor(cell / n);
       if (w >= n) w -= n;
-      c[a] = static_cast<int>(w);
+      c[a] = std::clamp(static_cast<int>(w), 0, n - 1);
     } else {
-      c[a] = static_cast<int>(std::clamp(t, 0.0, static_cast<double>(cells_[a] - 1)));
+      c[a] = t < 0.0 || std::isnan(t) ? 0 : n - 1;
     }
   }
   return c;

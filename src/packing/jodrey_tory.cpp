@@ -38,17 +38,24 @@ constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 constexpr double TWO_64 = 18446744073709551616.0;
 constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
 
-/// One sphere: its centre in position units along each axis, and its size factor f_I.
+/// Everything the inner loop needs of one sphere, in one cache line.
 ///
-/// A periodic edge of length L is 2^64 units, so a coordinate is a uint64_t that wraps around
-/// the box by itself, the signed difference of two coordinates is the minimum image, and no
-/// position ever needs wrapping or an image shift. Every move changes a coordinate by a whole
-/// number of units (resolution L / 2^64 ~ 5e-20 L), so the trajectory is exactly the same
-/// whatever the neighbour lists do.
-struct alignas(32) Sphere {
-  std::uint64_t x, y, z;
-  double f;
+/// Centres are in position units: a periodic edge of length L is 2^64 units, so a coordinate is
+/// a uint64_t that wraps around the box by itself, the signed difference of two coordinates is
+/// the minimum image, and no position ever needs wrapping or an image shift. Every move changes
+/// a coordinate by a whole number of units (resolution L / 2^64 ~ 5e-20 L), so the trajectory
+/// is exactly the same whatever the neighbour lists do. The reference centre of the Verlet list
+/// is the centre's top 32 bits at the last rebuild (a resolution of L / 2^32 is plenty for it).
+struct alignas(64) Sphere {
+  std::uint64_t x, y, z;  ///< centre, position units
+  double f;               ///< size factor f_I
+  double key;             ///< squared scaled distance of Eq. 2 to the nearest neighbour
+  std::uint32_t nearest;  ///< that neighbour
+  std::uint32_t stamp;    ///< marks of the current iteration (see next_stamp)
+  std::uint32_t ref_x, ref_y, ref_z;  ///< reference centre, top 32 bits of the coordinates
+  std::uint32_t mark;                 ///< marks old neighbours while a list is rebuilt
 };
+static_assert(sizeof(Sphere) == 64);
 
 /// f^n for the move law of Eq. 3.
 double power(double f, int n) {
@@ -93,7 +100,9 @@ class JodreyToryState {
 
   bool finished() const { return outer_ <= inner(); }
   bool step();
-  Packing finish() const;
+  /// Verifies and returns the packing; releases the neighbour lists and grid first, so the run
+  /// cannot go on afterwards.
+  Packing finish();
   double inner() const { return std::sqrt(heap_.top_key()); }
   double nominal() const { return volume_factor_ * outer_ * outer_ * outer_; }
   double true_fraction() const {
@@ -102,7 +111,7 @@ class JodreyToryState {
   }
   std::pair<std::size_t, std::size_t> worst_pair() const {
     const std::uint32_t i = heap_.top();
-    const std::uint32_t j = nearest_[i];
+    const std::uint32_t j = spheres_[i].nearest;
     return {std::min(i, j), std::max(i, j)};
   }
   double brute_force_inner() const;
@@ -119,6 +128,12 @@ class JodreyToryState {
     const Sphere& s = spheres_[i];
     return {static_cast<double>(s.x) * unit_.x, static_cast<double>(s.y) * unit_.y,
             static_cast<double>(s.z) * unit_.z};
+  }
+  /// Reference centre of sphere i in engine units, inside [0, L).
+  Vec3 reference_position(std::uint32_t i) const {
+    const Sphere& s = spheres_[i];
+    return {static_cast<double>(s.ref_x) * unit32_.x, static_cast<double>(s.ref_y) * unit32_.y,
+            static_cast<double>(s.ref_z) * unit32_.z};
   }
   /// Minimum-image vector from sphere a to sphere b in engine units.
   Vec3 separation(const Sphere& a, const Sphere& b) const {
@@ -141,14 +156,34 @@ class JodreyToryState {
   }
   /// Whether sphere j's reference lies within the list cutoff of sphere i's,
   /// (f_I + f_J) r~_out + skin.
-  bool within_cutoff(std::uint32_t i, std::uint32_t j) const {
-    const double cut = (spheres_[i].f + spheres_[j].f) * outer_ + skin_;
-    return core::norm2(separation(reference_[i], reference_[j])) < cut * cut;
+  bool within_cutoff(const Sphere& a, const Sphere& b) const {
+    const double cut = (a.f + b.f) * outer_ + skin_;
+    const double dx = static_cast<double>(static_cast<std::int32_t>(b.ref_x - a.ref_x)) * unit32_.x;
+    const double dy = static_cast<double>(static_cast<std::int32_t>(b.ref_y - a.ref_y)) * unit32_.y;
+    const double dz = static_cast<double>(static_cast<std::int32_t>(b.ref_z - a.ref_z)) * unit32_.z;
+    return dx * dx + dy * dy + dz * dz < cut * cut;
+  }
+  /// Squared distance of sphere a from its reference centre.
+  double drift2(const Sphere& a) const {
+    auto axis = [](std::uint64_t x, std::uint32_t ref, double unit) {
+      return static_cast<double>(static_cast<std::int64_t>(x - (std::uint64_t{ref} << 32))) *
+             unit;
+    };
+    const double dx = axis(a.x, a.ref_x, unit_.x);
+    const double dy = axis(a.y, a.ref_y, unit_.y);
+    const double dz = axis(a.z, a.ref_z, unit_.z);
+    return dx * dx + dy * dy + dz * dz;
+  }
+  /// Makes the current centre of sphere a its reference centre.
+  static void set_reference(Sphere& a) {
+    a.ref_x = static_cast<std::uint32_t>(a.x >> 32);
+    a.ref_y = static_cast<std::uint32_t>(a.y >> 32);
+    a.ref_z = static_cast<std::uint32_t>(a.z >> 32);
   }
   /// Rebuilds i's list around its current centre and mends the lists of its old and new
   /// neighbours.
   void rebuild_list(std::uint32_t i);
-  /// Recomputes nearest_[i] and key_[i] from i's whole list.
+  /// Recomputes the nearest neighbour and key of sphere i from its whole list.
   void rescan(std::uint32_t i);
   /// Rescans a sphere that moved and, in the same pass, brings the nearest neighbours and keys
   /// of the spheres in its list up to date; `other`, the partner of the move, is left to its own
@@ -165,27 +200,27 @@ class JodreyToryState {
 
   Vec3 unit_;          ///< engine length of one position unit along each axis, L / 2^64
   Vec3 inverse_unit_;  ///< 2^64 / L
+  Vec3 unit32_;        ///< engine length of one reference unit, L / 2^32
   std::vector<Sphere> spheres_;
-  std::vector<double> f_power_;     ///< f_I^n of Eq. 3
-  std::vector<Sphere> reference_;   ///< centre at the last rebuild of the sphere's list
-  grid::CellGrid grid_;             ///< spheres filed by reference position
-  VerletLists lists_;               ///< symmetric: j in list(i) <=> i in list(j)
-  std::vector<std::uint32_t> nearest_;  ///< each sphere's nearest neighbour in the metric of Eq. 2
-  std::vector<double> key_;             ///< squared scaled distance to that neighbour
-  IndexedHeap heap_;
+  grid::CellGrid grid_;  ///< spheres filed by reference centre
+  VerletLists lists_;    ///< symmetric: j in list(i) <=> i in list(j)
+  IndexedHeap heap_;     ///< spheres by key: the top is one sphere of the worst pair
 
   // Bookkeeping kept between iterations so that the loop never allocates.
-  std::vector<std::uint32_t> stamp_;  ///< base+1: key changed, base+2: needs a rescan
-  std::uint32_t stamp_base_ = 0;
+  std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed, base+2: needs a rescan
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> to_rescan_;
-  std::vector<std::uint32_t> list_mark_;  ///< marks old neighbours during a rebuild
-  std::uint32_t list_tag_ = 0;
+  std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
   std::vector<std::uint32_t> new_entries_;
 
   double volume_factor_ = 0.0;  ///< phi_n = volume_factor_ * r_out^3
   double initial_outer_ = 0.0;  ///< r~_out(0)
   double tau_ = 1.0;            ///< r~_out / r~_out(0) of Eq. 1
+  double base_step_ = 0.0;      ///< delta / N of Eq. 1
+  int contraction_exponent_ = 0;            ///< j of Eq. 1 for the current decade of the gap
+  double contraction_step_ = 0.0;           ///< (1/2)^j delta / N
+  double decade_upper_ = -1.0;              ///< j holds while decade_lower_ < gap <= decade_upper_
+  double decade_lower_ = 0.0;
   double outer_ = 0.0;          ///< r~_out
   double skin_ = 0.0;
   double half_skin2_ = 0.0;
@@ -227,6 +262,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   const double volume = box_->volume();
   unit_ = edges * INVERSE_TWO_64;
   inverse_unit_ = {TWO_64 / edges.x, TWO_64 / edges.y, TWO_64 / edges.z};
+  unit32_ = edges * (1.0 / 4294967296.0);
 
   // Start positions: uniform in the box, then renumbered along a Morton curve so that spheres
   // near in space are near in memory.
@@ -259,7 +295,6 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
 
   spheres_.resize(n);
-  f_power_.resize(n);
   double sum_f3 = 0.0;
   double sum_f = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -268,8 +303,16 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     auto units = [&](int a) {
       return static_cast<std::uint64_t>(std::min(w[a] * inverse_unit_[a], 0x1.fffffffffffffp63));
     };
-    spheres_[i] = {units(0), units(1), units(2), f};
-    f_power_[i] = power(f, parameters_.move_exponent);
+    Sphere& sphere = spheres_[i];
+    sphere.x = units(0);
+    sphere.y = units(1);
+    sphere.z = units(2);
+    sphere.f = f;
+    sphere.key = INFINITE;
+    sphere.nearest = NONE;
+    sphere.stamp = 0;
+    sphere.mark = 0;
+    set_reference(sphere);
     sum_f3 += f * f * f;
     sum_f += f;
   }
@@ -277,6 +320,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   // r~_out(0) gives phi_n = 1 unless the caller fixes it.
   initial_outer_ = outer_radius_scale > 0.0 ? outer_radius_scale : std::cbrt(1.0 / volume_factor_);
   outer_ = initial_outer_;
+  base_step_ = parameters_.contraction_rate / static_cast<double>(n);
   initial_nominal_ = outer_radius_scale > 0.0 ? nominal() : 1.0;  // 1 by definition, not rounding
   skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
   half_skin2_ = 0.25 * skin_ * skin_;
@@ -298,12 +342,11 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   const double mean_cut = 2.0 * initial_outer_ * (sum_f / static_cast<double>(n)) + skin_;
   const double expected = static_cast<double>(n) / volume * 4.0 / 3.0 * std::numbers::pi *
                           mean_cut * mean_cut * mean_cut;
-  lists_ = VerletLists(n, static_cast<std::uint32_t>(std::ceil(1.5 * expected)) + 8);
-  reference_ = spheres_;
+  lists_ = VerletLists(n, static_cast<std::uint32_t>(std::ceil(1.25 * expected)) + 4);
   for (std::uint32_t i = 0; i < n; ++i) {
-    const Vec3 p = position(i);
+    const Vec3 p = reference_position(i);
     grid_.for_each_near(p, [&](std::uint32_t j) {
-      if (within_cutoff(i, j)) {
+      if (within_cutoff(spheres_[i], spheres_[j])) {
         lists_.append(i, j);
         lists_.append(j, i);
       }
@@ -311,38 +354,40 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     grid_.insert(i, p);
   }
 
-  nearest_.assign(n, NONE);
-  key_.assign(n, INFINITE);
-  for (std::uint32_t i = 0; i < n; ++i) rescan(i);
-  heap_ = IndexedHeap(key_);
-
-  stamp_.assign(n, 0);
+  std::vector<double> keys(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    rescan(i);
+    keys[i] = spheres_[i].key;
+  }
+  heap_ = IndexedHeap(keys);
   changed_.reserve(256);
   to_rescan_.reserve(256);
-  list_mark_.assign(n, 0);
   new_entries_.reserve(256);
 }
 
 void JodreyToryState::rebuild_list(std::uint32_t i) {
+  Sphere* spheres = spheres_.data();
   if (++list_tag_ == 0xffffffffu) {
-    std::fill(list_mark_.begin(), list_mark_.end(), 0u);
+    for (Sphere& sphere : spheres_) sphere.mark = 0;
     list_tag_ = 1;
   }
   const std::uint32_t old_tag = list_tag_;
   for (const std::uint32_t* k = lists_.begin(i); k != lists_.end(i); ++k) {
-    list_mark_[*k] = old_tag;
+    spheres[*k].mark = old_tag;
   }
-  reference_[i] = spheres_[i];
-  const Vec3 p = position(i);
+  set_reference(spheres[i]);
+  const Vec3 p = reference_position(i);
   grid_.move(i, p);
 
   // New neighbours join both lists; old ones found again are only unmarked.
   new_entries_.clear();
+  const Sphere& a = spheres[i];
   grid_.for_each_near(p, [&](std::uint32_t j) {
-    if (j == i || !within_cutoff(i, j)) return;
+    Sphere& b = spheres[j];
+    if (j == i || !within_cutoff(a, b)) return;
     new_entries_.push_back(j);
-    if (list_mark_[j] == old_tag) {
-      list_mark_[j] = 0;
+    if (b.mark == old_tag) {
+      b.mark = 0;
     } else {
       lists_.append(j, i);
     }
@@ -350,9 +395,9 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
   // Old neighbours not found again leave; those whose nearest was i must look again.
   for (const std::uint32_t* w = lists_.begin(i); w != lists_.end(i); ++w) {
     const std::uint32_t k = *w;
-    if (list_mark_[k] == old_tag) {
+    if (spheres[k].mark == old_tag) {
       lists_.remove(k, i);
-      if (nearest_[k] == i) mark_rescan(k);
+      if (spheres[k].nearest == i) mark_rescan(k);
     }
   }
   lists_.clear(i);
@@ -362,7 +407,7 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
 void JodreyToryState::rescan(std::uint32_t i) {
   // Hot loop: everything it reads is held in locals, so stores elsewhere cannot force reloads.
   // It compares d^2 < best (f_I + f_J)^2 rather than dividing for every entry.
-  const Sphere* spheres = spheres_.data();
+  Sphere* spheres = spheres_.data();
   const Sphere a = spheres[i];
   const Vec3 unit = unit_;
   double best = INFINITE;
@@ -376,15 +421,12 @@ void JodreyToryState::rescan(std::uint32_t i) {
       best_j = *k;
     }
   }
-  nearest_[i] = best_j;
-  key_[i] = best;
+  spheres[i].nearest = best_j;
+  spheres[i].key = best;
 }
 
 void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
-  const Sphere* spheres = spheres_.data();
-  double* key = key_.data();
-  std::uint32_t* nearest = nearest_.data();
-  std::uint32_t* stamp = stamp_.data();
+  Sphere* spheres = spheres_.data();
   const std::uint32_t changed_tag = stamp_base_ + 1;
   const std::uint32_t rescan_tag = stamp_base_ + 2;
   const Sphere a = spheres[moved];
@@ -393,42 +435,42 @@ void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
   std::uint32_t best_j = NONE;
   for (const std::uint32_t *e = lists_.begin(moved), *end = lists_.end(moved); e != end; ++e) {
     const std::uint32_t k = *e;
-    const Sphere& b = spheres[k];
+    Sphere& b = spheres[k];
     const double d2 = distance2(a, b, unit);
     const double fs2 = (a.f + b.f) * (a.f + b.f);
     if (d2 < best * fs2) {
       best = d2 / fs2;
       best_j = k;
     }
-    if (k == other || stamp[k] == rescan_tag) continue;
-    const double limit = key[k] * fs2;
-    if (nearest[k] == moved) {
+    if (k == other || b.stamp == rescan_tag) continue;
+    const double limit = b.key * fs2;
+    if (b.nearest == moved) {
       if (d2 > limit) {
         // It moved away from k: another neighbour may now be nearest.
-        if (stamp[k] != changed_tag) changed_.push_back(k);
-        stamp[k] = rescan_tag;
+        if (b.stamp != changed_tag) changed_.push_back(k);
+        b.stamp = rescan_tag;
         to_rescan_.push_back(k);
         continue;
       }
     } else if (d2 < limit) {
-      nearest[k] = moved;
+      b.nearest = moved;
     } else {
       continue;
     }
-    key[k] = d2 / fs2;
-    if (stamp[k] != changed_tag) {
-      stamp[k] = changed_tag;
+    b.key = d2 / fs2;
+    if (b.stamp != changed_tag) {
+      b.stamp = changed_tag;
       changed_.push_back(k);
     }
   }
-  nearest[moved] = best_j;
-  key[moved] = best;
+  spheres[moved].nearest = best_j;
+  spheres[moved].key = best;
   mark_changed(moved);
 }
 
 void JodreyToryState::next_stamp() {
   if (stamp_base_ >= 0xfffffff0u) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    for (Sphere& sphere : spheres_) sphere.stamp = 0;
     stamp_base_ = 0;
   }
   stamp_base_ += 2;
@@ -437,16 +479,18 @@ void JodreyToryState::next_stamp() {
 }
 
 void JodreyToryState::mark_changed(std::uint32_t k) {
-  if (stamp_[k] <= stamp_base_) {
-    stamp_[k] = stamp_base_ + 1;
+  std::uint32_t& stamp = spheres_[k].stamp;
+  if (stamp <= stamp_base_) {
+    stamp = stamp_base_ + 1;
     changed_.push_back(k);
   }
 }
 
 void JodreyToryState::mark_rescan(std::uint32_t k) {
-  if (stamp_[k] != stamp_base_ + 2) {
-    if (stamp_[k] != stamp_base_ + 1) changed_.push_back(k);
-    stamp_[k] = stamp_base_ + 2;
+  std::uint32_t& stamp = spheres_[k].stamp;
+  if (stamp != stamp_base_ + 2) {
+    if (stamp != stamp_base_ + 1) changed_.push_back(k);
+    stamp = stamp_base_ + 2;
     to_rescan_.push_back(k);
   }
 }
@@ -459,7 +503,7 @@ bool JodreyToryState::step() {
   //    oriented from the lower index so that the move does not depend on which of the pair's
   //    two equal keys the heap holds on top.
   std::uint32_t i = heap_.top();
-  std::uint32_t j = nearest_[i];
+  std::uint32_t j = spheres_[i].nearest;
   if (j < i) std::swap(i, j);
   Sphere& a = spheres_[i];
   Sphere& b = spheres_[j];
@@ -477,28 +521,38 @@ bool JodreyToryState::step() {
 
   // 2. Remove the overlap omega = (f_I + f_J) r~_out - delta(I,J), split by Eq. 3.
   const double omega = (a.f + b.f) * outer_ - distance;
-  const double move_i = omega * f_power_[j] / (f_power_[i] + f_power_[j]);
+  const int n = parameters_.move_exponent;
+  const double weight_i = power(a.f, n);
+  const double weight_j = power(b.f, n);
+  const double move_i = omega * weight_j / (weight_i + weight_j);
   const double move_j = omega - move_i;
   displace(a, u, -move_i);
   displace(b, u, move_j);
   // 3. Walls: none in a periodic box.
 
   // 4. r~_in incrementally: only the moved spheres and their neighbours change.
-  if (core::norm2(separation(reference_[i], a)) > half_skin2_) rebuild_list(i);
-  if (core::norm2(separation(reference_[j], b)) > half_skin2_) rebuild_list(j);
+  if (drift2(a) > half_skin2_) rebuild_list(i);
+  if (drift2(b) > half_skin2_) rebuild_list(j);
   refresh_moved(i, j);
   refresh_moved(j, i);
   for (const std::uint32_t k : to_rescan_) rescan(k);
-  for (const std::uint32_t k : changed_) heap_.update(k, key_[k]);
+  for (const std::uint32_t k : changed_) heap_.update(k, spheres_[k].key);
   ++iterations_;
 
   // 5. Contract the outer radius (Eq. 1): tau <- tau - (1/2)^j delta / N,
   //    j = floor(-log10(phi_n - phi_t)), clamped at 0.
   const double gap = nominal() - true_fraction();
   if (gap > 0.0) {
-    const double j_exponent = std::max(0.0, std::floor(-std::log10(gap)));
-    tau_ -= std::ldexp(parameters_.contraction_rate / static_cast<double>(spheres_.size()),
-                       -static_cast<int>(std::min(j_exponent, 1000.0)));
+    // j changes only when the gap crosses a power of ten, so it is kept and log10 is evaluated
+    // only near a crossing (the margin keeps j exactly floor(-log10(gap)) despite rounding).
+    if (!(gap < decade_upper_ * (1.0 - 1e-12) && gap > decade_lower_ * (1.0 + 1e-12))) {
+      const double j_exponent = std::min(std::max(0.0, std::floor(-std::log10(gap))), 1000.0);
+      contraction_exponent_ = static_cast<int>(j_exponent);
+      contraction_step_ = std::ldexp(base_step_, -contraction_exponent_);
+      decade_upper_ = contraction_exponent_ == 0 ? INFINITE : std::pow(10.0, -j_exponent);
+      decade_lower_ = std::pow(10.0, -j_exponent - 1.0);
+    }
+    tau_ -= contraction_step_;
     outer_ = tau_ * initial_outer_;
   }
   // 6. Finished once r~_out <= r~_in.
@@ -518,7 +572,9 @@ double JodreyToryState::brute_force_inner() const {
   return best;
 }
 
-Packing JodreyToryState::finish() const {
+Packing JodreyToryState::finish() {
+  lists_ = VerletLists(0, 1);
+  grid_ = grid::CellGrid({{0, 0, 0}, {1, 1, 1}}, {true, true, true}, 1.0, 0);
   const std::size_t n = spheres_.size();
   std::vector<Vec3> centres(n);
   for (std::uint32_t i = 0; i < n; ++i) centres[i] = box_->wrap(position(i));
