@@ -29,9 +29,10 @@ using grid::VerletLists;
 
 constexpr double INFINITE = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t NONE = 0xffffffffu;
-/// Cells of the neighbour grid are reach / GRID_SPAN wide: finer cells than the reach mean fewer
-/// candidates to test when a list is rebuilt.
-constexpr int GRID_SPAN = 2;
+/// Cells of the neighbour grid are reach / GRID_SPAN wide. Finer cells (span 2) mean fewer
+/// candidates per list rebuild but more cells to visit; measured on N = 5000, delta = 1e-3, the
+/// two balance (span 2 cost 1 % more instructions), so the simpler 27-cell block is used.
+constexpr int GRID_SPAN = 1;
 /// Iterations between progress reports.
 constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 /// 2^64 and 2^-64: a box edge is 2^64 position units.
