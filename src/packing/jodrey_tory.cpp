@@ -338,12 +338,23 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
 
   grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n, GRID_SPAN);
-  // Room for the expected number of neighbours of a mean sphere in reach at phi_n = 1, with
-  // margin; larger spheres' lists grow on demand.
-  const double mean_cut = 2.0 * initial_outer_ * (sum_f / static_cast<double>(n)) + skin_;
-  const double expected = static_cast<double>(n) / volume * 4.0 / 3.0 * std::numbers::pi *
-                          mean_cut * mean_cut * mean_cut;
-  lists_ = VerletLists(n, static_cast<std::uint32_t>(std::ceil(1.25 * expected)) + 4);
+  // The lists are built in two passes, counting first, so that each gets room for its
+  // neighbours at the start and a quarter more (most lists shrink as r~_out does).
+  std::vector<std::uint32_t> capacities(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Vec3 p = reference_position(i);
+    grid_.for_each_near(p, [&](std::uint32_t j) {
+      if (within_cutoff(spheres_[i], spheres_[j])) {
+        ++capacities[i];
+        ++capacities[j];
+      }
+    });
+    grid_.insert(i, p);
+  }
+  for (std::uint32_t& c : capacities) c += c / 4 + 4;
+  lists_ = VerletLists(capacities);
+  capacities = {};
+  grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n, GRID_SPAN);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Vec3 p = reference_position(i);
     grid_.for_each_near(p, [&](std::uint32_t j) {

@@ -7,8 +7,8 @@ namespace pebblepack::grid {
 
 /// Per-item neighbour lists in one flat pool (DESIGN.md section 4): item i owns the slots
 /// [begin(i), begin(i) + size(i)) of the pool, each holding a neighbour's index. A list that
-/// outgrows its slots moves to the end of the pool with twice the room; the pool is compacted
-/// when more than half of it is abandoned.
+/// outgrows its slots moves to the end of the pool with half as much room again; abandoned
+/// slots are reclaimed when they are a quarter of the pool and the pool is full.
 class VerletLists {
  public:
   /// Largest number of items.
@@ -16,6 +16,8 @@ class VerletLists {
 
   /// Lists for `item_count` items, each with room for `initial_capacity` entries.
   VerletLists(std::size_t item_count, std::uint32_t initial_capacity);
+  /// Lists for capacities.size() items, item i with room for capacities[i] entries.
+  explicit VerletLists(const std::vector<std::uint32_t>& capacities);
 
   /// First entry of item i's list.
   const std::uint32_t* begin(std::uint32_t i) const { return pool_.data() + begin_[i]; }
@@ -52,6 +54,7 @@ class VerletLists {
   std::size_t total_entries() const;
 
  private:
+  void allocate(const std::vector<std::uint32_t>& capacities);
   void grow(std::uint32_t i);
   void compact();
 
