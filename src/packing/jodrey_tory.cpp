@@ -33,6 +33,9 @@ constexpr std::uint32_t NONE = 0xffffffffu;
 /// candidates per list rebuild but more cells to visit; measured on N = 5000, delta = 1e-3, the
 /// two balance (span 2 cost 1 % more instructions), so the simpler 27-cell block is used.
 constexpr int GRID_SPAN = 1;
+/// Relative tolerance of the stopping rule r~_out <= r~_in (far above rounding, far below any
+/// physical scale).
+constexpr double STOP_TOLERANCE = 1e-12;
 /// Iterations between progress reports.
 constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 /// 2^64 and 2^-64: a box edge is 2^64 position units.
@@ -99,7 +102,9 @@ class JodreyToryState {
                   const JodreyToryParameters& parameters, std::vector<Vec3> start_centres,
                   double outer_radius_scale);
 
-  bool finished() const { return outer_ <= inner(); }
+  /// Step 6: r~_out <= r~_in, within STOP_TOLERANCE relative. Exactly, rounding can leave r~_out
+  /// a few ulp above r~_in with phi_n - phi_t rounded to 0, and Eq. 1 would then never contract.
+  bool finished() const { return outer_ <= inner() * (1.0 + STOP_TOLERANCE); }
   bool step();
   /// Verifies and returns the packing; releases the neighbour lists and grid first, so the run
   /// cannot go on afterwards.

@@ -39,13 +39,14 @@ class JodreyTory {
   JodreyTory(JodreyTory&&) noexcept;
   JodreyTory& operator=(JodreyTory&&) noexcept;
 
-  /// Runs iterations until r~_out <= r~_in, then verifies and returns the packing.
+  /// Runs iterations until r~_out <= r~_in (to a relative 1e-12), then verifies and returns the
+  /// packing.
   /// `observer`, if given, receives progress reports.
   Packing run(core::ProgressObserver* observer = nullptr);
 
   /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
   bool step();
-  /// Whether r~_out <= r~_in holds.
+  /// Whether r~_out <= r~_in (1 + 1e-12) holds: the stopping rule of step 6.
   bool finished() const;
 
   /// Number of spheres N.
