@@ -13,12 +13,12 @@
 
 #include "pebblepack/core/random.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/grid/cell_grid.h"
 #include "pebblepack/grid/close_pairs.h"
 #include "pebblepack/grid/verlet_lists.h"
 #include "pebblepack/packing/indexed_heap.h"
 #include "pebblepack/packing/overlap_check.h"
 #include "pebblepack/psd/size_distribution.h"
+#include "reference_grid.h"
 
 namespace pebblepack::packing {
 
@@ -29,10 +29,6 @@ using grid::VerletLists;
 
 constexpr double INFINITE = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t NONE = 0xffffffffu;
-/// Cells of the neighbour grid are reach / GRID_SPAN wide. Finer cells (span 2) mean fewer
-/// candidates per list rebuild but more cells to visit; measured on N = 5000, delta = 1e-3, the
-/// two balance (span 2 cost 1 % more instructions), so the simpler 27-cell block is used.
-constexpr int GRID_SPAN = 1;
 /// Relative tolerance of the stopping rule r~_out <= r~_in (far above rounding, far below any
 /// physical scale).
 constexpr double STOP_TOLERANCE = 1e-12;
@@ -135,12 +131,6 @@ class JodreyToryState {
     return {static_cast<double>(s.x) * unit_.x, static_cast<double>(s.y) * unit_.y,
             static_cast<double>(s.z) * unit_.z};
   }
-  /// Reference centre of sphere i in engine units, inside [0, L).
-  Vec3 reference_position(std::uint32_t i) const {
-    const Sphere& s = spheres_[i];
-    return {static_cast<double>(s.ref_x) * unit32_.x, static_cast<double>(s.ref_y) * unit32_.y,
-            static_cast<double>(s.ref_z) * unit32_.z};
-  }
   /// Minimum-image vector from sphere a to sphere b in engine units.
   Vec3 separation(const Sphere& a, const Sphere& b) const {
     return {static_cast<double>(static_cast<std::int64_t>(b.x - a.x)) * unit_.x,
@@ -160,14 +150,40 @@ class JodreyToryState {
     s.y += static_cast<std::uint64_t>(round_units(length * u.y * inverse_unit_.y));
     s.z += static_cast<std::uint64_t>(round_units(length * u.z * inverse_unit_.z));
   }
-  /// Whether sphere j's reference lies within the list cutoff of sphere i's,
-  /// (f_I + f_J) r~_out + skin.
-  bool within_cutoff(const Sphere& a, const Sphere& b) const {
-    const double cut = (a.f + b.f) * outer_ + skin_;
-    const double dx = static_cast<double>(static_cast<std::int32_t>(b.ref_x - a.ref_x)) * unit32_.x;
-    const double dy = static_cast<double>(static_cast<std::int32_t>(b.ref_y - a.ref_y)) * unit32_.y;
-    const double dz = static_cast<double>(static_cast<std::int32_t>(b.ref_z - a.ref_z)) * unit32_.z;
-    return dx * dx + dy * dy + dz * dz < cut * cut;
+  /// The grid entry of sphere i's reference centre.
+  ReferenceEntry reference_entry(std::uint32_t i) const {
+    const Sphere& s = spheres_[i];
+    return {s.ref_x, s.ref_y, s.ref_z, i};
+  }
+  /// Calls f(j) for every sphere j != i whose reference centre lies within the list cutoff
+  /// (f_I + f_J) r~_out + skin of sphere i's.
+  template <class F>
+  void neighbours_of_reference(std::uint32_t i, F&& f) const {
+    const Sphere& a = spheres_[i];
+    const Vec3 unit = unit32_;
+    const double f_i = a.f;
+    // The largest cutoff (f_J <= 1) rejects most candidates before their spheres are read.
+    const double widest = (f_i + 1.0) * outer_ + skin_;
+    const double widest2 = widest * widest;
+    grid_.for_each_near(a.ref_x, a.ref_y, a.ref_z, [&](const ReferenceEntry& e) {
+      const double dx = static_cast<double>(static_cast<std::int32_t>(e.x - a.ref_x)) * unit.x;
+      const double dy = static_cast<double>(static_cast<std::int32_t>(e.y - a.ref_y)) * unit.y;
+      const double dz = static_cast<double>(static_cast<std::int32_t>(e.z - a.ref_z)) * unit.z;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= widest2 || e.item == i) return;
+      const double cut = (f_i + spheres_[e.item].f) * outer_ + skin_;
+      if (d2 < cut * cut) f(e.item);
+    });
+  }
+  /// Calls f(i, j) once for every pair i > j of spheres within the list cutoff of each other's
+  /// reference centres (the initial build).
+  template <class F>
+  void for_each_candidate_pair(F&& f) const {
+    for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
+      neighbours_of_reference(i, [&](std::uint32_t j) {
+        if (j < i) f(i, j);
+      });
+    }
   }
   /// Squared distance of sphere a from its reference centre.
   double drift2(const Sphere& a) const {
@@ -208,7 +224,7 @@ class JodreyToryState {
   Vec3 inverse_unit_;  ///< 2^64 / L
   Vec3 unit32_;        ///< engine length of one reference unit, L / 2^32
   std::vector<Sphere> spheres_;
-  grid::CellGrid grid_;  ///< spheres filed by reference centre
+  ReferenceGrid grid_;   ///< spheres filed by reference centre
   VerletLists lists_;    ///< symmetric: j in list(i) <=> i in list(j)
   IndexedHeap heap_;     ///< spheres by key: the top is one sphere of the worst pair
 
@@ -241,7 +257,6 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     : diameters_(std::move(diameters)),
       parameters_(parameters),
       engine_(core::make_random_engine(parameters.seed)),
-      grid_({{0, 0, 0}, {1, 1, 1}}, {true, true, true}, 1.0, 0),
       lists_(0, 1) {
   parameters_.validate();
   const auto* box = dynamic_cast<const geometry::PeriodicBox*>(&container);
@@ -322,6 +337,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     sum_f3 += f * f * f;
     sum_f += f;
   }
+  centres = {};  // the spheres hold the centres now; keep the peak memory down
   volume_factor_ = 4.0 / 3.0 * std::numbers::pi * sum_f3 / volume;
   // r~_out(0) gives phi_n = 1 unless the caller fixes it.
   initial_outer_ = outer_radius_scale > 0.0 ? outer_radius_scale : std::cbrt(1.0 / volume_factor_);
@@ -342,34 +358,34 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
         reach / min_edge, n));
   }
 
-  grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n, GRID_SPAN);
-  // The lists are built in two passes, counting first, so that each gets room for its
-  // neighbours at the start and a quarter more (most lists shrink as r~_out does).
-  std::vector<std::uint32_t> capacities(n, 0);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Vec3 p = reference_position(i);
-    grid_.for_each_near(p, [&](std::uint32_t j) {
-      if (within_cutoff(spheres_[i], spheres_[j])) {
-        ++capacities[i];
-        ++capacities[j];
-      }
-    });
-    grid_.insert(i, p);
+  // Cells at least `reach` wide, so the 27 cells around a sphere hold all its candidates.
+  std::array<std::uint32_t, 3> cells;
+  for (int a = 0; a < 3; ++a) {
+    cells[a] = static_cast<std::uint32_t>(std::clamp(std::floor(edges[a] / reach), 1.0, 1024.0));
   }
-  for (std::uint32_t& c : capacities) c += c / 4 + 4;
+  while (std::uint64_t{cells[0]} * cells[1] * cells[2] > (std::uint64_t{1} << 24)) {
+    for (std::uint32_t& c : cells) c = std::max(1u, c / 2);
+  }
+  {
+    std::vector<ReferenceEntry> entries(n);
+    for (std::uint32_t i = 0; i < n; ++i) entries[i] = reference_entry(i);
+    grid_ = ReferenceGrid(cells, entries);
+  }
+  // The lists are built in two passes, counting first, so that each gets room for its
+  // neighbours at the start and an eighth more (most lists shrink as r~_out does; the few that
+  // grow move to new room).
+  std::vector<std::uint32_t> capacities(n, 0);
+  for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+    ++capacities[i];
+    ++capacities[j];
+  });
+  for (std::uint32_t& c : capacities) c += c / 8 + 2;
   lists_ = VerletLists(capacities);
   capacities = {};
-  grid_ = grid::CellGrid(box_->bounding_box(), {true, true, true}, reach, n, GRID_SPAN);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Vec3 p = reference_position(i);
-    grid_.for_each_near(p, [&](std::uint32_t j) {
-      if (within_cutoff(spheres_[i], spheres_[j])) {
-        lists_.append(i, j);
-        lists_.append(j, i);
-      }
-    });
-    grid_.insert(i, p);
-  }
+  for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
+    lists_.append(i, j);
+    lists_.append(j, i);
+  });
 
   std::vector<double> keys(n);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -392,16 +408,14 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
   for (const std::uint32_t* k = lists_.begin(i); k != lists_.end(i); ++k) {
     spheres[*k].mark = old_tag;
   }
+  const std::uint32_t old_cell = grid_.cell_of(reference_entry(i));
   set_reference(spheres[i]);
-  const Vec3 p = reference_position(i);
-  grid_.move(i, p);
+  grid_.move(old_cell, reference_entry(i));
 
   // New neighbours join both lists; old ones found again are only unmarked.
   new_entries_.clear();
-  const Sphere& a = spheres[i];
-  grid_.for_each_near(p, [&](std::uint32_t j) {
+  neighbours_of_reference(i, [&](std::uint32_t j) {
     Sphere& b = spheres[j];
-    if (j == i || !within_cutoff(a, b)) return;
     new_entries_.push_back(j);
     if (b.mark == old_tag) {
       b.mark = 0;
@@ -591,7 +605,7 @@ double JodreyToryState::brute_force_inner() const {
 
 Packing JodreyToryState::finish() {
   lists_ = VerletLists(0, 1);
-  grid_ = grid::CellGrid({{0, 0, 0}, {1, 1, 1}}, {true, true, true}, 1.0, 0);
+  grid_ = ReferenceGrid();
   const std::size_t n = spheres_.size();
   std::vector<Vec3> centres(n);
   for (std::uint32_t i = 0; i < n; ++i) centres[i] = box_->wrap(position(i));

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <ostream>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -84,15 +85,16 @@ void check_near(const CellGrid& grid, const std::vector<Vec3>& points, const Vec
     ASSERT_LE(seen[k], 1) << "item " << k << " reported twice";
     const Vec3 d = separation(query, points[k], domain, periodic);
     if (pebblepack::core::norm(d) < cutoff) {
-      ASSERT_EQ(seen[k], 1) << "item " << k << " at distance " << pebblepack::core::norm(d)
-                            << " < " << cutoff << " missed";
+      ASSERT_EQ(seen[k], 1) << "item " << k << " at distance " << pebblepack::core::norm(d) << " < "
+                            << cutoff << " missed";
     }
     if (seen[k] == 1) {
       for (int ax = 0; ax < 3; ++ax) {
         // Walled axes clamp outside points into border cells, so only periodic axes and points
         // inside the domain give this bound.
-        const bool inside = points[k][ax] >= domain.lower[ax] && points[k][ax] <= domain.upper[ax] &&
-                            query[ax] >= domain.lower[ax] && query[ax] <= domain.upper[ax];
+        const bool inside = points[k][ax] >= domain.lower[ax] &&
+                            points[k][ax] <= domain.upper[ax] && query[ax] >= domain.lower[ax] &&
+                            query[ax] <= domain.upper[ax];
         if (periodic[ax] || inside) {
           ASSERT_LT(std::abs(d[ax]), (span + 1) * width[ax] * (1.0 + 1e-12))
               << "item " << k << " outside the block of cells along axis " << ax;
@@ -111,9 +113,15 @@ struct GridCase {
   int span = 1;  ///< the block searched is (2 span + 1)^3 cells
 };
 
+void PrintTo(const GridCase& c, std::ostream* os) {
+  *os << "edges (" << c.edges.x << ", " << c.edges.y << ", " << c.edges.z << "), periodic ("
+      << c.periodic[0] << c.periodic[1] << c.periodic[2] << "), reach " << c.cutoff << ", "
+      << c.count << " points, spill " << c.spill << ", span " << c.span;
+}
+
 class CellGridCases : public ::testing::TestWithParam<GridCase> {};
 
-TEST_P(CellGridCases, ForEachNearFindsEveryItemWithinTheCellWidthOnce) {
+TEST_P(CellGridCases, ForEachNearFindsEveryItemWithinReachOnce) {
   const GridCase c = GetParam();
   const Aabb domain{{-0.5, 0.25, 2.0}, Vec3{-0.5, 0.25, 2.0} + c.edges};
   RandomEngine engine = make_random_engine(101);
@@ -125,7 +133,8 @@ TEST_P(CellGridCases, ForEachNearFindsEveryItemWithinTheCellWidthOnce) {
   }
   for (int ax = 0; ax < 3; ++ax) {
     ASSERT_GE(grid.cell_width()[ax] * c.span, c.cutoff * (1.0 - 1e-12)) << "axis " << ax;
-    ASSERT_NEAR(grid.cell_width()[ax] * grid.cells_per_axis()[ax], c.edges[ax], 1e-12 * c.edges[ax]);
+    ASSERT_NEAR(grid.cell_width()[ax] * grid.cells_per_axis()[ax], c.edges[ax],
+                1e-12 * c.edges[ax]);
   }
   for (std::size_t q = 0; q < 300; ++q) {
     const Vec3 query = q < c.count ? points[q] : random_point(engine, domain, c.spill);
@@ -156,8 +165,8 @@ TEST_P(CellGridCases, ForEachNearStaysExactAfterMoves) {
       grid.move(k, points[k]);
     }
     for (std::size_t q = 0; q < 40; ++q) {
-      check_near(grid, points, points[uniform_index(engine, c.count)], domain, c.periodic,
-                 c.cutoff, c.span);
+      check_near(grid, points, points[uniform_index(engine, c.count)], domain, c.periodic, c.cutoff,
+                 c.span);
       if (::testing::Test::HasFatalFailure()) return;
     }
   }
@@ -186,19 +195,18 @@ TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
   ASSERT_GT(expected.size(), 10u) << "test case too sparse to mean anything";
 
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> times;
-  for_each_close_pair(points, domain, c.periodic, c.cutoff,
-                      [&](std::uint32_t i, std::uint32_t j, double d) {
-                        EXPECT_LT(i, j);
-                        const auto key = std::make_pair(std::min(i, j), std::max(i, j));
-                        ++times[key];
-                        const auto it = expected.find(key);
-                        if (it == expected.end()) {
-                          ADD_FAILURE() << "pair " << i << "," << j << " at " << d
-                                        << " is not within the cutoff";
-                        } else {
-                          EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
-                        }
-                      });
+  for_each_close_pair(
+      points, domain, c.periodic, c.cutoff, [&](std::uint32_t i, std::uint32_t j, double d) {
+        EXPECT_LT(i, j);
+        const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+        ++times[key];
+        const auto it = expected.find(key);
+        if (it == expected.end()) {
+          ADD_FAILURE() << "pair " << i << "," << j << " at " << d << " is not within the cutoff";
+        } else {
+          EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
+        }
+      });
   for (const auto& [key, d] : expected) {
     EXPECT_EQ(times[key], 1) << "pair " << key.first << "," << key.second << " at distance " << d;
   }
@@ -227,23 +235,22 @@ INSTANTIATE_TEST_SUITE_P(
         GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
         GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}));
 
-INSTANTIATE_TEST_SUITE_P(
-    Boxes, ClosePairCases,
-    ::testing::Values(
-        // Cubic periodic box, 10 cells per axis.
-        GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
-        // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
-        GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
-        // Three cells along x, two along z.
-        GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
-        // Unwrapped points up to two periods outside the box.
-        GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
-        // Mixed periodic and walled axes.
-        GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
-        // All axes walled, points spilling outside into the border cells.
-        GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
-        // A cutoff just below half of the shortest edge (two cells along it).
-        GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}));
+INSTANTIATE_TEST_SUITE_P(Boxes, ClosePairCases,
+                         ::testing::Values(
+                             // Cubic periodic box, 10 cells per axis.
+                             GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
+                             // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
+                             GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
+                             // Three cells along x, two along z.
+                             GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
+                             // Unwrapped points up to two periods outside the box.
+                             GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
+                             // Mixed periodic and walled axes.
+                             GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
+                             // All axes walled, points spilling outside into the border cells.
+                             GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
+                             // A cutoff just below half of the shortest edge (two cells along it).
+                             GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}));
 
 TEST(CellGrid, OneOrTwoCellsAlongEveryAxisVisitEachItemExactlyOnce) {
   // With fewer than three cells per periodic axis the 3x3x3 block is the whole grid: every item
@@ -273,7 +280,7 @@ TEST(CellGrid, OneOrTwoCellsAlongEveryAxisVisitEachItemExactlyOnce) {
 TEST(CellGrid, PointOnTheUpperFaceOfAPeriodicAxisWrapsToTheFirstCell) {
   const Aabb domain{{0, 0, 0}, {1, 1, 1}};
   CellGrid grid(domain, {true, true, true}, 0.1, 2);
-  grid.insert(0, {1.0, 1.0, 1.0});   // the same point as the origin
+  grid.insert(0, {1.0, 1.0, 1.0});     // the same point as the origin
   grid.insert(1, {0.55, 0.55, 0.55});  // far from both
   std::vector<std::uint32_t> seen;
   grid.for_each_near({0.01, 0.01, 0.01}, [&](std::uint32_t i) { seen.push_back(i); });
@@ -330,8 +337,14 @@ TEST(VerletLists, StartEmpty) {
 
 TEST(VerletLists, RejectsTooManyItemsOrSlots) {
   EXPECT_THROW(VerletLists(std::size_t{VerletLists::MAX_ITEMS} + 1, 1), std::invalid_argument);
+  EXPECT_THROW(VerletLists(std::vector<std::uint32_t>{0xffffffffu, 1u}), std::length_error);
   // 2^20 items x 2^12 slots = 2^32 entries: more than the pool can index.
   EXPECT_THROW(VerletLists(std::size_t{1} << 20, 1u << 12), std::length_error);
+}
+
+/// The entries of item i's list (read through a const view, as the engine's readers do).
+std::multiset<std::uint32_t> contents(const VerletLists& lists, std::uint32_t i) {
+  return {lists.begin(i), lists.end(i)};
 }
 
 /// Compares every list with the reference.
@@ -348,21 +361,20 @@ void expect_same_contents(const VerletLists& lists,
   ASSERT_EQ(lists.total_entries(), total);
 }
 
-TEST(VerletLists, RandomOperationsKeepExactContents) {
-  // Append (duplicates allowed: remove then takes one copy), remove present and absent
-  // neighbours, clear; lists grow far past their initial capacity of 2.
-  constexpr std::uint32_t ITEMS = 60;
-  VerletLists lists(ITEMS, 2);
-  ASSERT_EQ(lists.item_count(), ITEMS);
-  std::vector<std::multiset<std::uint32_t>> reference(ITEMS);
-  RandomEngine engine = make_random_engine(606);
+/// Random appends (duplicates allowed: remove then takes one copy), removals of present and
+/// absent neighbours and clears, checked against a vector of multisets after every operation.
+void run_random_operations(VerletLists& lists, std::uint64_t seed) {
+  const auto items = static_cast<std::uint32_t>(lists.item_count());
+  std::vector<std::multiset<std::uint32_t>> reference(items);
+  RandomEngine engine = make_random_engine(seed);
   std::size_t largest = 0;
   for (int op = 0; op < 40'000; ++op) {
-    const auto i = static_cast<std::uint32_t>(uniform_index(engine, ITEMS));
+    const auto i = static_cast<std::uint32_t>(uniform_index(engine, items));
     const double u = uniform01(engine);
     if (u < 0.62) {
       // Mostly distinct neighbours, sometimes a repeat.
-      const auto j = static_cast<std::uint32_t>(uniform_index(engine, uniform01(engine) < 0.1 ? 20 : 5000));
+      const std::uint64_t range = uniform01(engine) < 0.1 ? 20 : 5000;
+      const auto j = static_cast<std::uint32_t>(uniform_index(engine, range));
       lists.append(i, j);
       reference[i].insert(j);
     } else if (u < 0.95) {
@@ -386,12 +398,32 @@ TEST(VerletLists, RandomOperationsKeepExactContents) {
       expect_same_contents(lists, reference);
       if (::testing::Test::HasFatalFailure()) return;
     } else {
-      const std::multiset<std::uint32_t> got(lists.begin(i), lists.end(i));
-      ASSERT_EQ(got, reference[i]) << "list " << i << " after op " << op;
+      ASSERT_EQ(contents(lists, i), reference[i]) << "list " << i << " after op " << op;
     }
   }
   expect_same_contents(lists, reference);
   EXPECT_GT(largest, 32u) << "lists should have grown several times past their capacity";
+}
+
+TEST(VerletLists, RandomOperationsKeepExactContents) {
+  VerletLists lists(60, 2);
+  ASSERT_EQ(lists.item_count(), 60u);
+  run_random_operations(lists, 606);
+}
+
+TEST(VerletLists, RandomOperationsKeepExactContentsWithPerItemCapacities) {
+  // Capacities 0 (room for one), 1, 5, 40, ... so some lists never grow and others often.
+  std::vector<std::uint32_t> capacities(80);
+  for (std::size_t i = 0; i < capacities.size(); ++i) {
+    capacities[i] = static_cast<std::uint32_t>((i % 4 == 0)   ? 0
+                                               : (i % 4 == 1) ? 1
+                                               : (i % 4 == 2) ? 5
+                                                              : 40);
+  }
+  VerletLists lists(capacities);
+  ASSERT_EQ(lists.item_count(), 80u);
+  for (std::uint32_t i = 0; i < 80; ++i) ASSERT_EQ(lists.size(i), 0u);
+  run_random_operations(lists, 607);
 }
 
 TEST(VerletLists, GrowingOneListLeavesTheOthersIntact) {
@@ -419,10 +451,10 @@ TEST(VerletLists, RemoveTakesOneCopyOfTheNeighbour) {
   lists.append(1, 4);
   lists.append(1, 9);
   lists.remove(1, 9);
-  EXPECT_EQ(std::multiset<std::uint32_t>(lists.begin(1), lists.end(1)),
+  EXPECT_EQ(contents(lists, 1),
             (std::multiset<std::uint32_t>{7, 4, 9}));
   lists.remove(1, 9);
-  EXPECT_EQ(std::multiset<std::uint32_t>(lists.begin(1), lists.end(1)),
+  EXPECT_EQ(contents(lists, 1),
             (std::multiset<std::uint32_t>{7, 4}));
   lists.remove(1, 8);  // absent: no change
   EXPECT_EQ(lists.size(1), 2u);

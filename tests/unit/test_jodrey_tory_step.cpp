@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iomanip>
 #include <limits>
 #include <numbers>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -107,9 +109,11 @@ BruteWorst brute_force_worst(const std::vector<Vec3>& c, const std::vector<doubl
   return w;
 }
 
-/// Checks one iteration in full: the state before it, the move and the contraction.
+/// Checks one iteration in full: the state before it, the move and the contraction. Sets
+/// `exponent` to the j of Eq. 1 used (-1 if there was no contraction).
 void check_one_step(JodreyTory& jt, double contraction_rate, int n, double initial_outer,
-                    const std::vector<double>& f) {
+                    const std::vector<double>& f, int& exponent) {
+  exponent = -1;
   const std::size_t count = jt.size();
   const std::vector<Vec3> before = centres_of(jt);
   const double outer_before = jt.outer_radius_scale();
@@ -131,8 +135,8 @@ void check_one_step(JodreyTory& jt, double contraction_rate, int n, double initi
   const double worst_value = unit_box_distance(before[I], before[J]) / (f[I] + f[J]);
   ASSERT_NEAR(worst_value, brute.value, 1e-12 * brute.value + 1e-300);
   if (brute.second > brute.value * (1.0 + 1e-9)) {
-    ASSERT_EQ(I, brute.i) << "worst pair (" << I << "," << J << ") but brute force ("
-                          << brute.i << "," << brute.j << ")";
+    ASSERT_EQ(I, brute.i) << "worst pair (" << I << "," << J << ") but brute force (" << brute.i
+                          << "," << brute.j << ")";
     ASSERT_EQ(J, brute.j);
   }
   ASSERT_NEAR(jt.inner_radius_scale(), brute.value, 1e-12 * brute.value + 1e-300);
@@ -184,9 +188,10 @@ void check_one_step(JodreyTory& jt, double contraction_rate, int n, double initi
   const double outer_after = jt.outer_radius_scale();
   if (gap > 0.0) {
     const double j = std::max(0.0, std::floor(-std::log10(gap)));
+    exponent = static_cast<int>(j);
     const double tau_before = outer_before / initial_outer;
-    const double expected =
-        initial_outer * (tau_before - std::pow(0.5, j) * contraction_rate / static_cast<double>(count));
+    const double expected = initial_outer * (tau_before - std::pow(0.5, j) * contraction_rate /
+                                                              static_cast<double>(count));
     ASSERT_NEAR(outer_after, expected, 1e-12 * expected)
         << "gap " << gap << ", j " << j << ", r_out before " << outer_before;
   } else {
@@ -200,6 +205,10 @@ struct StepCase {
   int move_exponent;
   std::size_t count;
 };
+
+void PrintTo(const StepCase& c, std::ostream* os) {
+  *os << "n = " << c.move_exponent << ", N = " << c.count;
+}
 
 class JodreyToryStep : public ::testing::TestWithParam<StepCase> {};
 
@@ -226,14 +235,20 @@ TEST_P(JodreyToryStep, EachIterationFollowsEquations1To3) {
   EXPECT_NEAR(jt.nominal_packing_fraction(), 1.0, 1e-12);
   EXPECT_EQ(jt.iterations(), 0u);
 
-  for (int s = 0; s < 1500 && !jt.finished(); ++s) {
-    check_one_step(jt, params.contraction_rate, c.move_exponent, initial_outer, f);
+  // The whole run, so that Eq. 1 is seen with j = 0, 1, 2, ... as phi_n - phi_t shrinks.
+  int largest_exponent = -1;
+  for (int s = 0; s < 100'000 && !jt.finished(); ++s) {
+    int exponent = -1;
+    check_one_step(jt, params.contraction_rate, c.move_exponent, initial_outer, f, exponent);
     if (::testing::Test::HasFatalFailure()) {
       ADD_FAILURE() << "at step " << s << ", n = " << c.move_exponent;
       return;
     }
     ASSERT_EQ(jt.iterations(), static_cast<std::uint64_t>(s) + 1);
+    largest_exponent = std::max(largest_exponent, exponent);
   }
+  EXPECT_TRUE(jt.finished());
+  EXPECT_GE(largest_exponent, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(MoveExponents, JodreyToryStep,
@@ -261,10 +276,15 @@ TEST(JodreyToryStart, GivenOuterRadiusIsTheContractionReference) {
   JodreyTory jt(box, diameters, params, random_centres(count, 5), given);
   EXPECT_EQ(jt.outer_radius_scale(), given);
   EXPECT_NEAR(jt.nominal_packing_fraction(), 0.9 * 0.9 * 0.9, 1e-12);
-  for (int s = 0; s < 200 && !jt.finished(); ++s) {
-    check_one_step(jt, params.contraction_rate, params.move_exponent, given, f);
+  int largest_exponent = -1;
+  for (int s = 0; s < 100'000 && !jt.finished(); ++s) {
+    int exponent = -1;
+    check_one_step(jt, params.contraction_rate, params.move_exponent, given, f, exponent);
     if (::testing::Test::HasFatalFailure()) return;
+    largest_exponent = std::max(largest_exponent, exponent);
   }
+  EXPECT_TRUE(jt.finished());
+  EXPECT_GE(largest_exponent, 2);
 }
 
 TEST(JodreyToryStart, NonCubicBoxUsesItsVolume) {
@@ -309,7 +329,7 @@ TEST(JodreyToryTrackedMinimum, EqualsBruteForceThroughAWholeRunOfEqualSpheres) {
   const std::uint64_t checked = run_checking_inner(jt, 200'000);
   EXPECT_TRUE(jt.finished());
   EXPECT_GT(checked, 1000u);
-  EXPECT_GE(jt.inner_radius_scale(), jt.outer_radius_scale());
+  EXPECT_GE(jt.inner_radius_scale() * (1.0 + 1e-12), jt.outer_radius_scale());  // the stopping rule
 }
 
 TEST(JodreyToryTrackedMinimum, EqualsBruteForceThroughAWholeRunOfARatio3Mixture) {
@@ -341,7 +361,7 @@ TEST(JodreyToryTrackedMinimum, EqualsBruteForceWithATinySkinAndEveryMoveExponent
     JodreyTory jt(box, alternating_binary(count, 1.0, 0.5), params, start);
     // Brute force in a non-cubic box through the engine's own oracle.
     std::uint64_t checked = 0;
-    while (jt.iterations() < 1500) {
+    while (jt.iterations() < 100'000) {
       if (jt.outer_radius_scale() > jt.inner_radius_scale()) {
         const double brute = jt.brute_force_inner_radius_scale();
         ASSERT_NEAR(jt.inner_radius_scale(), brute, 1e-12 * brute)
@@ -355,7 +375,9 @@ TEST(JodreyToryTrackedMinimum, EqualsBruteForceWithATinySkinAndEveryMoveExponent
 }
 
 /// Steps two engines in lockstep, expecting identical worst pairs, centres and radii.
-void expect_identical_runs(JodreyTory& a, JodreyTory& b, bool check_brute_force) {
+/// Every `brute_force_every` iterations (0: never) also checks both tracked minima against brute
+/// force.
+void expect_identical_runs(JodreyTory& a, JodreyTory& b, int brute_force_every) {
   std::uint64_t steps = 0;
   for (;;) {
     ASSERT_EQ(a.finished(), b.finished()) << "after " << steps << " iterations";
@@ -363,7 +385,8 @@ void expect_identical_runs(JodreyTory& a, JodreyTory& b, bool check_brute_force)
     auto [pa, qa] = a.worst_pair();
     auto [pb, qb] = b.worst_pair();
     ASSERT_EQ(sorted_pair(pa, qa), sorted_pair(pb, qb)) << "worst pair at iteration " << steps;
-    if (check_brute_force && a.outer_radius_scale() > a.inner_radius_scale()) {
+    if (brute_force_every > 0 && steps % brute_force_every == 0 &&
+        a.outer_radius_scale() > a.inner_radius_scale()) {
       const double brute = a.brute_force_inner_radius_scale();
       ASSERT_NEAR(a.inner_radius_scale(), brute, 1e-12 * brute) << "iteration " << steps;
       ASSERT_NEAR(b.inner_radius_scale(), brute, 1e-12 * brute) << "iteration " << steps;
@@ -404,7 +427,7 @@ TEST(JodreyToryVerletSkin, SkinNeverChangesTheRunOfEqualSpheres) {
   const auto start = random_centres(count, 10);
   JodreyTory a(box, d, thin, start);
   JodreyTory b(box, d, thick, start);
-  expect_identical_runs(a, b, false);
+  expect_identical_runs(a, b, 1);
 }
 
 TEST(JodreyToryVerletSkin, SkinNeverChangesTheRunOfARatio3Mixture) {
@@ -420,7 +443,7 @@ TEST(JodreyToryVerletSkin, SkinNeverChangesTheRunOfARatio3Mixture) {
   const auto start = random_centres(count, 11);
   JodreyTory a(box, d, thin, start);
   JodreyTory b(box, d, thick, start);
-  expect_identical_runs(a, b, false);
+  expect_identical_runs(a, b, 10);
 }
 
 TEST(JodreyToryCoincident, CoincidentStartCentresSeparate) {
@@ -470,6 +493,28 @@ TEST(JodreyToryCoincident, CoincidentStartCentresSeparate) {
   EXPECT_GT(packing.packing_fraction, 0.3);
 }
 
+TEST(JodreyToryTermination, EveryRunFinishes) {
+  // DESIGN.md: a run never hangs. Sixty small fast runs (N = 150, sizes 1 and 0.5, delta = 2e-2,
+  // about 1600 iterations each) must each finish within 30 times that. Seed 2 once stalled:
+  // r_out was a few ulp above r_in, phi_n - phi_t rounded to 0, so Eq. 1 was skipped while
+  // r_out <= r_in never came true.
+  const std::size_t count = 150;
+  JodreyToryParameters params;
+  params.contraction_rate = 2e-2;
+  const PeriodicBox box;
+  const auto diameters = alternating_binary(count, 1.0, 0.5);
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    JodreyTory jt(box, diameters, params, random_centres(count, seed));
+    while (jt.step() && jt.iterations() < 50'000) {
+    }
+    EXPECT_TRUE(jt.finished()) << std::setprecision(17) << "seed " << seed << ": no progress after "
+                               << jt.iterations()
+                               << " iterations; r_out = " << jt.outer_radius_scale()
+                               << ", r_in = " << jt.inner_radius_scale() << ", phi_n - phi_t = "
+                               << jt.nominal_packing_fraction() - jt.true_packing_fraction();
+  }
+}
+
 TEST(JodreyToryStep, FinishedEngineDoesNothing) {
   const std::size_t count = 130;
   JodreyToryParameters params;
@@ -479,7 +524,7 @@ TEST(JodreyToryStep, FinishedEngineDoesNothing) {
   std::uint64_t guard = 0;
   while (jt.step()) ASSERT_LT(++guard, 100'000u);
   ASSERT_TRUE(jt.finished());
-  EXPECT_GE(jt.inner_radius_scale(), jt.outer_radius_scale());
+  EXPECT_GE(jt.inner_radius_scale() * (1.0 + 1e-12), jt.outer_radius_scale());  // the stopping rule
   const auto before = centres_of(jt);
   const auto iterations = jt.iterations();
   EXPECT_FALSE(jt.step());
@@ -492,8 +537,9 @@ TEST(JodreyToryInput, RejectsBadSetups) {
   const JodreyToryParameters ok;
   const auto d = pebblepack::psd::equal_diameters(200, 1.0);
   // Too few spheres for the box: the contact range would reach half an edge.
-  EXPECT_THROW((void)JodreyTory(box, pebblepack::psd::equal_diameters(10, 1.0), ok, random_centres(10, 1)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)JodreyTory(box, pebblepack::psd::equal_diameters(10, 1.0), ok, random_centres(10, 1)),
+      std::invalid_argument);
   EXPECT_THROW((void)JodreyTory(box, {1.0}, ok, random_centres(1, 1)), std::invalid_argument);
   // Start centres: wrong count, none.
   EXPECT_THROW((void)JodreyTory(box, d, ok, random_centres(199, 1)), std::invalid_argument);

@@ -39,7 +39,8 @@ class TestBox final : public Container {
   Aabb bounding_box() const override { return {{0, 0, 0}, edges_}; }
   std::array<bool, 3> periodic_axes() const override { return periodic_; }
   Vec3 sample_interior(pebblepack::core::RandomEngine& engine, double) const override {
-    return {uniform01(engine) * edges_.x, uniform01(engine) * edges_.y, uniform01(engine) * edges_.z};
+    return {uniform01(engine) * edges_.x, uniform01(engine) * edges_.y,
+            uniform01(engine) * edges_.z};
   }
   double signed_distance(const Vec3&, Vec3*) const override { return 0.0; }
   Vec3 push_inside(const Vec3& centre, double) const override { return centre; }
@@ -271,7 +272,7 @@ TEST(VerifyNoOverlap, RandomNonOverlappingSetsPass) {
   }
   const double d = pebblepack::core::norm(box.minimum_image(c[0], c[nearest]));
   r[0] = d / 0.99 - r[nearest];  // contact = d / 0.99: relative overlap 0.01
-  ASSERT_LT(r[0], 0.2);             // the check needs twice the largest radius < half an edge
+  ASSERT_LT(r[0], 0.2);          // the check needs twice the largest radius < half an edge
   EXPECT_NEAR(max_relative_overlap(c, r, box), brute_force_overlap(c, r, edges, {true, true, true}),
               1e-12);
   EXPECT_GE(max_relative_overlap(c, r, box), 0.01 - 1e-12);

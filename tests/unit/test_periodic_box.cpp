@@ -82,7 +82,8 @@ TEST(PeriodicBox, SampleInteriorStaysInsideAndCoversTheBox) {
     sum += p;
   }
   // Mean of a uniform coordinate is L/2, standard error L / sqrt(12 * 1e5) ~ 9e-4 L.
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(sum[a] / SAMPLES, 0.5 * box.edges()[a], 5e-3 * box.edges()[a]);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_NEAR(sum[a] / SAMPLES, 0.5 * box.edges()[a], 5e-3 * box.edges()[a]);
 }
 
 TEST(PeriodicBox, WrapLeavesInteriorPointsUnchanged) {
@@ -93,7 +94,8 @@ TEST(PeriodicBox, WrapLeavesInteriorPointsUnchanged) {
     ASSERT_EQ(box.wrap(p), p);
   }
   EXPECT_EQ(box.wrap({0.0, 0.0, 0.0}), (Vec3{0.0, 0.0, 0.0}));
-  const Vec3 just_below{std::nextafter(1.0, 0.0), std::nextafter(2.5, 0.0), std::nextafter(0.3, 0.0)};
+  const Vec3 just_below{std::nextafter(1.0, 0.0), std::nextafter(2.5, 0.0),
+                        std::nextafter(0.3, 0.0)};
   EXPECT_EQ(box.wrap(just_below), just_below);
 }
 
@@ -232,9 +234,9 @@ TEST(PeriodicBox, InvalidEdgesThrowNamingTheAxisAndTheValue) {
     const char* value_text;
   };
   const Case cases[] = {
-      {{0.0, 1.0, 1.0}, "Lx", "0"},     {{1.0, -2.5, 1.0}, "Ly", "-2.5"},
-      {{1.0, 1.0, -7.0}, "Lz", "-7"},   {{NaN, 1.0, 1.0}, "Lx", "nan"},
-      {{1.0, INF, 1.0}, "Ly", "inf"},   {{1.0, 1.0, -INF}, "Lz", "inf"},
+      {{0.0, 1.0, 1.0}, "Lx", "0"},   {{1.0, -2.5, 1.0}, "Ly", "-2.5"},
+      {{1.0, 1.0, -7.0}, "Lz", "-7"}, {{NaN, 1.0, 1.0}, "Lx", "nan"},
+      {{1.0, INF, 1.0}, "Ly", "inf"}, {{1.0, 1.0, -INF}, "Lz", "inf"},
   };
   for (const Case& c : cases) {
     try {

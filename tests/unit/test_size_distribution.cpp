@@ -91,8 +91,8 @@ void expect_closest_share(std::size_t count, double d_large, double d_small, dou
         std::abs(large_share(static_cast<std::size_t>(other), count, d_large, d_small) - phi);
     EXPECT_LE(error, other_error + 1e-15)
         << "N = " << count << ", d_L = " << d_large << ", d_S = " << d_small << ", phi_L = " << phi
-        << ": N_L = " << large << " gives share " << realised << " but N_L = " << other
-        << " gives " << large_share(static_cast<std::size_t>(other), count, d_large, d_small);
+        << ": N_L = " << large << " gives share " << realised << " but N_L = " << other << " gives "
+        << large_share(static_cast<std::size_t>(other), count, d_large, d_small);
   }
 }
 

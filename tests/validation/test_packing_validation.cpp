@@ -113,11 +113,12 @@ void expect_valid_packing(const Packing& p, const PeriodicBox& engine_box,
   double sum_f3 = 0.0;
   for (double d : diameters) sum_f3 += std::pow(d / d_max, 3);
   const double r_in = p.inner_radius_scale;
-  EXPECT_NEAR(p.packing_fraction, 4.0 / 3.0 * PI * sum_f3 * r_in * r_in * r_in / engine_box.volume(),
-              1e-12);
+  EXPECT_NEAR(p.packing_fraction,
+              4.0 / 3.0 * PI * sum_f3 * r_in * r_in * r_in / engine_box.volume(), 1e-12);
   EXPECT_NEAR(p.length_scale, d_max / (2.0 * r_in), 1e-12 * p.length_scale);
-  // Finished: r_out <= r_in, up to the rounding of r_in recomputed from the written centres.
-  EXPECT_LE(p.outer_radius_scale, p.inner_radius_scale * (1.0 + 1e-12));
+  // Finished: r_out <= r_in to the stopping rule's 1e-12, plus the rounding of r_in recomputed
+  // from the written centres.
+  EXPECT_LE(p.outer_radius_scale, p.inner_radius_scale * (1.0 + 2e-12));
   EXPECT_NEAR(p.initial_nominal_packing_fraction, 1.0, 1e-12);
 }
 
