@@ -1,12 +1,16 @@
 // Whole-run benchmark of the Jodrey-Tory engine in a periodic box (never a test).
 //
 //   bench_pack [--mono N DELTA]... [--binary N DELTA RATIO PHI_L]... [--seed S] [--skin F]
+//              [--repeat K]
 //
 // For each case: iterations, ns per iteration, wall time, peak memory per sphere, final phi.
+// With --repeat K each case runs K times and the line gives the median wall time (this machine's
+// timings vary by some 20 % from run to run).
 // Peak memory is the growth of the process's peak resident set over its value before the case,
 // so run one large case per process for a clean figure (bench/run_benchmarks.sh does).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -31,18 +35,23 @@ struct Case {
   double delta;
 };
 
-void run_case(const Case& c, std::uint64_t seed, double skin) {
+void run_case(const Case& c, std::uint64_t seed, double skin, int repeat) {
   using namespace pebblepack;
   const long rss_before = peak_rss_kib();
-  const auto start = std::chrono::steady_clock::now();
   packing::JodreyToryParameters parameters;
   parameters.contraction_rate = c.delta;
   parameters.seed = seed;
   if (skin > 0.0) parameters.verlet_skin = skin;
-  packing::JodreyTory engine(geometry::PeriodicBox(), c.diameters, parameters);
-  const packing::Packing result = engine.run();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<double> times;
+  packing::Packing result;
+  for (int r = 0; r < repeat; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    packing::JodreyTory engine(geometry::PeriodicBox(), c.diameters, parameters);
+    result = engine.run();
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  const double seconds = times[times.size() / 2];
   const long rss_after = peak_rss_kib();
   const double n = static_cast<double>(c.diameters.size());
   std::printf("%-28s N=%-8zu delta=%-7.0e iterations=%-11llu ns/iter=%-7.1f wall=%-8.2fs "
@@ -60,6 +69,7 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   std::uint64_t seed = 1;
   double skin = 0.0;
+  int repeat = 1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--mono" && a + 2 < argc) {
@@ -75,6 +85,8 @@ int main(int argc, char** argv) {
       cases.push_back({"binary ratio " + std::string(argv[a + 3]) + " phiL " + argv[a + 4],
                        pebblepack::psd::binary_diameters(n, ratio, 1.0, phi_l), delta});
       a += 4;
+    } else if (arg == "--repeat" && a + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++a]));
     } else if (arg == "--skin" && a + 1 < argc) {
       skin = std::strtod(argv[++a], nullptr);
     } else if (arg == "--seed" && a + 1 < argc) {
@@ -82,10 +94,10 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_pack [--mono N DELTA]... [--binary N DELTA RATIO PHI_L]... "
-                   "[--seed S] [--skin FRACTION]\n");
+                   "[--seed S] [--skin FRACTION] [--repeat K]\n");
       return 2;
     }
   }
-  for (const Case& c : cases) run_case(c, seed, skin);
+  for (const Case& c : cases) run_case(c, seed, skin, repeat);
   return 0;
 }

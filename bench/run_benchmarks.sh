@@ -6,16 +6,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bench="${1:-build}/bench/bench_pack"
 
+# Small cases: median of 3 runs (timings here vary by some 20 % from run to run).
 cases=(
-  "--mono 1000 1e-3"
-  "--mono 1000 1e-4"
-  "--mono 5000 1e-3"
-  "--mono 5000 1e-4"
-  "--mono 50000 1e-3"
+  "--repeat 3 --mono 1000 1e-3"
+  "--repeat 3 --mono 1000 1e-4"
+  "--repeat 3 --mono 5000 1e-3"
+  "--repeat 3 --mono 5000 1e-4"
+  "--repeat 3 --mono 50000 1e-3"
   "--mono 50000 1e-4"
   "--mono 1000000 1e-3"
-  "--binary 5000 1e-3 3 0.7"
-  "--binary 5000 1e-4 3 0.7"
+  "--repeat 3 --binary 5000 1e-3 3 0.7"
+  "--repeat 3 --binary 5000 1e-4 3 0.7"
 )
 # Equal spheres at N = 10^6 and delta = 1e-4 take about 10x the delta = 1e-3 run (over 10
 # minutes here) and are skipped.

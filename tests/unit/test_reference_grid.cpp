@@ -1,0 +1,109 @@
+// Tests of the Jodrey-Tory engine's reference grid (src/packing/reference_grid.h) against brute
+// force: every entry within one cell width of a query point (periodic, 32-bit units) is visited
+// exactly once, also after entries have been moved between cells and with fewer than three
+// cells along an axis.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "packing/reference_grid.h"
+#include "pebblepack/core/random.h"
+
+namespace {
+
+using pebblepack::core::make_random_engine;
+using pebblepack::core::RandomEngine;
+using pebblepack::packing::ReferenceEntry;
+using pebblepack::packing::ReferenceGrid;
+
+constexpr double UNITS = 4294967296.0;  // 2^32 units per periodic edge
+
+ReferenceEntry random_entry(RandomEngine& engine, std::uint32_t item) {
+  auto coordinate = [&] { return static_cast<std::uint32_t>(engine() >> 32); };
+  const std::uint32_t x = coordinate();
+  const std::uint32_t y = coordinate();
+  const std::uint32_t z = coordinate();
+  return {x, y, z, item};
+}
+
+/// Periodic separation along one axis in units of the edge, by brute force over the images.
+double axis_separation(std::uint32_t a, std::uint32_t b) {
+  const double d = (static_cast<double>(b) - static_cast<double>(a)) / UNITS;
+  double best = d;
+  for (double shift : {-1.0, 1.0}) {
+    if (std::abs(d + shift) < std::abs(best)) best = d + shift;
+  }
+  return best;
+}
+
+void expect_block_complete(const ReferenceGrid& grid, const std::vector<ReferenceEntry>& entries,
+                           std::array<std::uint32_t, 3> cells, const ReferenceEntry& query) {
+  std::map<std::uint32_t, int> seen;
+  grid.for_each_near(query.x, query.y, query.z, [&](const ReferenceEntry& e) {
+    ++seen[e.item];
+    EXPECT_EQ(e.x, entries[e.item].x);
+    EXPECT_EQ(e.y, entries[e.item].y);
+    EXPECT_EQ(e.z, entries[e.item].z);
+  });
+  for (const auto& [item, count] : seen) EXPECT_EQ(count, 1) << "item " << item;
+  for (const ReferenceEntry& e : entries) {
+    // Anything within one cell width along every axis must be found (the engine's cells are at
+    // least one reach wide, so this is its completeness condition).
+    bool near = true;
+    const std::array<std::uint32_t, 3> q = {query.x, query.y, query.z};
+    const std::array<std::uint32_t, 3> p = {e.x, e.y, e.z};
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(axis_separation(q[a], p[a])) >= 1.0 / cells[a]) near = false;
+    }
+    if (near) {
+      EXPECT_EQ(seen.count(e.item), 1u) << "missed item " << e.item;
+    }
+  }
+}
+
+TEST(ReferenceGrid, FindsEveryEntryWithinACellWidthExactlyOnce) {
+  for (const std::array<std::uint32_t, 3> cells :
+       {std::array<std::uint32_t, 3>{7, 7, 7}, {5, 3, 9}, {2, 4, 1}, {1, 1, 1}}) {
+    RandomEngine engine = make_random_engine(3, cells[0] * 100 + cells[1] * 10 + cells[2]);
+    std::vector<ReferenceEntry> entries;
+    for (std::uint32_t i = 0; i < 600; ++i) entries.push_back(random_entry(engine, i));
+    const ReferenceGrid grid(cells, entries);
+    for (int q = 0; q < 40; ++q) {
+      expect_block_complete(grid, entries, cells, random_entry(engine, 0));
+    }
+  }
+}
+
+TEST(ReferenceGrid, MovedEntriesAreFoundAtTheirNewPlaceOnly) {
+  const std::array<std::uint32_t, 3> cells = {6, 6, 6};
+  RandomEngine engine = make_random_engine(5, 0);
+  std::vector<ReferenceEntry> entries;
+  for (std::uint32_t i = 0; i < 400; ++i) entries.push_back(random_entry(engine, i));
+  ReferenceGrid grid(cells, entries);
+  for (int round = 0; round < 2000; ++round) {
+    const auto item = static_cast<std::uint32_t>(pebblepack::core::uniform_index(engine, 400));
+    const std::uint32_t old_cell = grid.cell_of(entries[item]);
+    // Small moves (same cell, mostly) and jumps anywhere, so cells fill past their room.
+    ReferenceEntry moved = round % 3 == 0 ? random_entry(engine, item) : entries[item];
+    if (round % 3 != 0) moved.x += static_cast<std::uint32_t>(engine() >> 40);
+    grid.move(old_cell, moved);
+    entries[item] = moved;
+  }
+  for (int q = 0; q < 60; ++q) expect_block_complete(grid, entries, cells, random_entry(engine, 0));
+}
+
+TEST(ReferenceGrid, CellOfSplitsTheEdgeEvenly) {
+  const ReferenceGrid grid({4, 1, 3}, {});
+  EXPECT_EQ(grid.cell_of(0, 0, 0), 0u);
+  EXPECT_EQ(grid.cell_of(0x3fffffffu, 0xffffffffu, 0), 0u);
+  EXPECT_EQ(grid.cell_of(0x40000000u, 0, 0), 1u);
+  EXPECT_EQ(grid.cell_of(0xffffffffu, 0, 0), 3u);
+  EXPECT_EQ(grid.cell_of(0, 0, 0xffffffffu), 2u * 4u + 0u);
+}
+
+}  // namespace
