@@ -1,6 +1,7 @@
 #include "pebblepack/packing/jodrey_tory.h"
 
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -117,6 +118,9 @@ class JodreyToryState {
     return {std::min(i, j), std::max(i, j)};
   }
   double brute_force_inner() const;
+  /// Debug builds: asserts, every so many iterations, that the tracked minimum of Eq. 2 (the heap
+  /// top) equals the brute-force minimum over all pairs while the run is not finished.
+  void debug_self_check() const;
 
   std::size_t size() const { return spheres_.size(); }
   std::uint64_t iterations() const { return iterations_; }
@@ -569,6 +573,9 @@ bool JodreyToryState::step() {
   for (const std::uint32_t k : to_rescan_) rescan(k);
   for (const std::uint32_t k : changed_) heap_.update(k, spheres_[k].key);
   ++iterations_;
+#ifndef NDEBUG
+  debug_self_check();
+#endif
 
   // 5. Contract the outer radius (Eq. 1): tau <- tau - (1/2)^j delta / N,
   //    j = floor(-log10(phi_n - phi_t)), clamped at 0.
@@ -588,6 +595,17 @@ bool JodreyToryState::step() {
   }
   // 6. Finished once r~_out <= r~_in.
   return !finished();
+}
+
+void JodreyToryState::debug_self_check() const {
+  // O(N^2) per check, so checked every max(1, N^2 / 2^20) iterations.
+  const std::uint64_t n = spheres_.size();
+  const std::uint64_t interval = std::max<std::uint64_t>(1, n * n >> 20);
+  if (iterations_ % interval != 0 || outer_ <= inner()) return;
+  [[maybe_unused]] const double tracked = inner();
+  [[maybe_unused]] const double brute = brute_force_inner();
+  assert(std::abs(tracked - brute) <= 1e-12 * brute &&
+         "JodreyTory: the tracked minimum of Eq. 2 differs from the brute-force minimum");
 }
 
 double JodreyToryState::brute_force_inner() const {

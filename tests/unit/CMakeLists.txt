@@ -5,3 +5,20 @@ pebblepack_add_test(test_packing SOURCES test_indexed_heap.cpp test_jodrey_tory_
 # The engine's internal reference grid is tested directly.
 target_include_directories(test_packing PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_subdirectory(io)
+
+# The engine's debug-build self-check (tracked minimum against brute force every few
+# iterations) only exists without NDEBUG: this executable compiles the library's sources so.
+add_executable(test_debug_self_check test_debug_self_check.cpp
+  ${PROJECT_SOURCE_DIR}/src/geometry/periodic_box.cpp
+  ${PROJECT_SOURCE_DIR}/src/psd/size_distribution.cpp
+  ${PROJECT_SOURCE_DIR}/src/grid/cell_grid.cpp
+  ${PROJECT_SOURCE_DIR}/src/grid/verlet_lists.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/indexed_heap.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_parameters.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/packing.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/overlap_check.cpp)
+target_include_directories(test_debug_self_check PRIVATE ${PROJECT_SOURCE_DIR}/include ${PCG_INCLUDE_DIR})
+target_compile_options(test_debug_self_check PRIVATE -UNDEBUG)
+target_link_libraries(test_debug_self_check PRIVATE fmt::fmt GTest::gtest_main pebblepack_warnings)
+gtest_discover_tests(test_debug_self_check DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,41 @@
+// Runs small packings through an engine built without NDEBUG, so that its self-check (the
+// tracked minimum of Eq. 2 against brute force, asserted every few iterations) is active: an
+// inconsistency in the incremental data structures aborts this test.
+
+#include <cassert>
+
+#include <gtest/gtest.h>
+
+#include "pebblepack/geometry/periodic_box.h"
+#include "pebblepack/packing/jodrey_tory.h"
+#include "pebblepack/psd/size_distribution.h"
+
+namespace {
+
+using pebblepack::geometry::PeriodicBox;
+using pebblepack::packing::JodreyTory;
+using pebblepack::packing::JodreyToryParameters;
+
+#ifdef NDEBUG
+#error "test_debug_self_check must be compiled without NDEBUG"
+#endif
+
+TEST(DebugSelfCheck, EqualAndBinaryRunsPassTheSelfCheckAtEveryIteration) {
+  JodreyToryParameters parameters;
+  parameters.contraction_rate = 2e-2;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    parameters.seed = seed;
+    JodreyTory equal(PeriodicBox(), pebblepack::psd::equal_diameters(200, 1.0), parameters);
+    EXPECT_GT(equal.run().iterations, 0u);
+    JodreyTory binary(PeriodicBox(), pebblepack::psd::binary_diameters(200, 3.0, 1.0, 0.7),
+                      parameters);
+    EXPECT_GT(binary.run().iterations, 0u);
+  }
+}
+
+TEST(DebugSelfCheck, AssertionsAreLive) {
+  // Proves the check can fire: assert is compiled in here.
+  EXPECT_DEATH(assert(false && "assertions are live"), "assertions are live");
+}
+
+}  // namespace
