@@ -1,8 +1,6 @@
 #include "pebblepack/io/diameters_file.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -94,16 +92,7 @@ std::vector<double> read_diameters(std::istream& in, const std::string& name) {
 }
 
 std::vector<double> read_diameters_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::invalid_argument(
-        fmt::format("diameters file '{}': cannot open (is a directory)", path.string()));
-  }
-  std::ifstream in(path);
-  if (!in) {
-    throw std::invalid_argument(
-        fmt::format("diameters file '{}': cannot open ({})", path.string(), std::strerror(errno)));
-  }
+  std::ifstream in = detail::open_input(path, "diameters file");
   return read_diameters(in, path.string());
 }
 

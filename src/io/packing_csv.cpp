@@ -1,7 +1,5 @@
 #include "pebblepack/io/packing_csv.h"
 
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -101,11 +99,7 @@ PackingCsv read_packing_csv(std::istream& in, const std::string& name) {
 }
 
 PackingCsv read_packing_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw std::invalid_argument(
-        fmt::format("packing file '{}': cannot open ({})", path.string(), std::strerror(errno)));
-  }
+  std::ifstream in = detail::open_input(path, "packing file");
   return read_packing_csv(in, path.string());
 }
 

@@ -2,14 +2,36 @@
 
 // Small text helpers shared by the io readers (private to src/io).
 
+#include <cerrno>
 #include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
+#include <fmt/format.h>
+
 namespace pebblepack::io::detail {
+
+/// `path` opened for reading, or std::invalid_argument "<what> '<path>': cannot open (reason)".
+inline std::ifstream open_input(const std::filesystem::path& path, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::invalid_argument(
+        fmt::format("{} '{}': cannot open (is a directory)", what, path.string()));
+  }
+  std::ifstream in(path);
+  if (!in) {
+    throw std::invalid_argument(
+        fmt::format("{} '{}': cannot open ({})", what, path.string(), std::strerror(errno)));
+  }
+  return in;
+}
 
 /// `text` without leading and trailing blanks (spaces, tabs, CR).
 inline std::string_view trim(std::string_view text) {

@@ -212,45 +212,45 @@ TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
   }
 }
 
+/// Boxes both the stencil search and the close-pair search are checked on.
+const std::vector<GridCase> COMMON_CASES = {
+    // Cubic periodic box, 10 cells per axis.
+    GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
+    // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
+    GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
+    // Three cells along x, two along z.
+    GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
+    // Unwrapped points up to two periods outside the box.
+    GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
+    // Mixed periodic and walled axes, points inside.
+    GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
+    // All axes walled, points spilling outside into the border cells.
+    GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
+};
+
+std::vector<GridCase> with(std::vector<GridCase> cases, const std::vector<GridCase>& more) {
+  cases.insert(cases.end(), more.begin(), more.end());
+  return cases;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Boxes, CellGridCases,
-    ::testing::Values(
-        // Cubic periodic box, 10 cells per axis.
-        GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
-        // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
-        GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
-        // Three cells along x, two along z.
-        GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
-        // Unwrapped points up to two periods outside the box.
-        GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
-        // Mixed periodic and walled axes, points inside.
-        GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
-        // All axes walled, points spilling outside into the border cells.
-        GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
-        // Cells wider than half the edge: one cell along y, two along z (for_each_near only).
-        GridCase{{1.0, 0.3, 0.5}, {true, true, true}, 0.2, 600, 0.0},
-        // Finer cells, searched over 5^3 and 7^3 blocks: 20 x 10 x 5 cells with span 2, and
-        // 5 cells (fewer than 2 span + 1 = 7) along z with span 3.
-        GridCase{{1.0, 0.5, 0.25}, {true, true, true}, 0.1, 1500, 0.0, 2},
-        GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
-        GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}));
+    ::testing::ValuesIn(with(
+        COMMON_CASES,
+        {// Cells wider than half the edge: one cell along y, two along z (for_each_near only).
+         GridCase{{1.0, 0.3, 0.5}, {true, true, true}, 0.2, 600, 0.0},
+         // Finer cells, searched over 5^3 and 7^3 blocks: 20 x 10 x 5 cells with span 2, and
+         // 5 cells (fewer than 2 span + 1 = 7) along z with span 3.
+         GridCase{{1.0, 0.5, 0.25}, {true, true, true}, 0.1, 1500, 0.0, 2},
+         GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
+         GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}})));
 
-INSTANTIATE_TEST_SUITE_P(Boxes, ClosePairCases,
-                         ::testing::Values(
-                             // Cubic periodic box, 10 cells per axis.
-                             GridCase{{1.0, 1.0, 1.0}, {true, true, true}, 0.1, 2000, 0.0},
-                             // Non-cubic edges: 6 x 2 x 14 cells (two cells along y).
-                             GridCase{{1.0, 0.35, 2.2}, {true, true, true}, 0.15, 1500, 0.0},
-                             // Three cells along x, two along z.
-                             GridCase{{0.75, 1.3, 0.5}, {true, true, true}, 0.24, 800, 0.0},
-                             // Unwrapped points up to two periods outside the box.
-                             GridCase{{1.0, 0.6, 0.8}, {true, true, true}, 0.11, 1500, 2.0},
-                             // Mixed periodic and walled axes.
-                             GridCase{{1.0, 0.5, 0.7}, {true, false, true}, 0.12, 1500, 0.0},
-                             // All axes walled, points spilling outside into the border cells.
-                             GridCase{{1.0, 0.8, 0.6}, {false, false, false}, 0.1, 1500, 0.3},
-                             // A cutoff just below half of the shortest edge (two cells along it).
-                             GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}));
+INSTANTIATE_TEST_SUITE_P(
+    Boxes, ClosePairCases,
+    ::testing::ValuesIn(with(
+        COMMON_CASES,
+        {// A cutoff just below half of the shortest edge (two cells along it).
+         GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}})));
 
 TEST(CellGrid, OneOrTwoCellsAlongEveryAxisVisitEachItemExactlyOnce) {
   // With fewer than three cells per periodic axis the 3x3x3 block is the whole grid: every item
