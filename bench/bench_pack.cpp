@@ -48,18 +48,20 @@ void run_case(const Case& c, std::uint64_t seed, double skin, int repeat) {
     const auto start = std::chrono::steady_clock::now();
     packing::JodreyTory engine(geometry::PeriodicBox(), c.diameters, parameters);
     result = engine.run();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
   const double seconds = times[times.size() / 2];
   const long rss_after = peak_rss_kib();
   const double n = static_cast<double>(c.diameters.size());
-  std::printf("%-28s N=%-8zu delta=%-7.0e iterations=%-11llu ns/iter=%-7.1f wall=%-8.2fs "
-              "peak_bytes/sphere=%-6.0f phi=%.4f\n",
-              c.label.c_str(), c.diameters.size(), c.delta,
-              static_cast<unsigned long long>(result.iterations),
-              seconds * 1e9 / static_cast<double>(result.iterations), seconds,
-              static_cast<double>(rss_after - rss_before) * 1024.0 / n, result.packing_fraction);
+  std::printf(
+      "%-28s N=%-8zu delta=%-7.0e iterations=%-11llu ns/iter=%-7.1f wall=%-8.2fs "
+      "peak_bytes/sphere=%-6.0f phi=%.4f\n",
+      c.label.c_str(), c.diameters.size(), c.delta,
+      static_cast<unsigned long long>(result.iterations),
+      seconds * 1e9 / static_cast<double>(result.iterations), seconds,
+      static_cast<double>(rss_after - rss_before) * 1024.0 / n, result.packing_fraction);
   std::fflush(stdout);
 }
 

@@ -1,8 +1,8 @@
 #include "pebblepack/packing/jodrey_tory.h"
 
 #include <algorithm>
-#include <cassert>
 #include <array>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -48,11 +48,11 @@ constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
 /// is exactly the same whatever the neighbour lists do. The reference centre of the Verlet list
 /// is the centre's top 32 bits at the last rebuild (a resolution of L / 2^32 is plenty for it).
 struct alignas(64) Sphere {
-  std::uint64_t x, y, z;  ///< centre, position units
-  double f;               ///< size factor f_I
-  double key;             ///< squared scaled distance of Eq. 2 to the nearest neighbour
-  std::uint32_t nearest;  ///< that neighbour
-  std::uint32_t stamp;    ///< marks of the current iteration (see next_stamp)
+  std::uint64_t x, y, z;              ///< centre, position units
+  double f;                           ///< size factor f_I
+  double key;                         ///< squared scaled distance of Eq. 2 to the nearest neighbour
+  std::uint32_t nearest;              ///< that neighbour
+  std::uint32_t stamp;                ///< marks of the current iteration (see next_stamp)
   std::uint32_t ref_x, ref_y, ref_z;  ///< reference centre, top 32 bits of the coordinates
   std::uint32_t mark;                 ///< marks old neighbours while a list is rebuilt
 };
@@ -192,8 +192,7 @@ class JodreyToryState {
   /// Squared distance of sphere a from its reference centre.
   double drift2(const Sphere& a) const {
     auto axis = [](std::uint64_t x, std::uint32_t ref, double unit) {
-      return static_cast<double>(static_cast<std::int64_t>(x - (std::uint64_t{ref} << 32))) *
-             unit;
+      return static_cast<double>(static_cast<std::int64_t>(x - (std::uint64_t{ref} << 32))) * unit;
     };
     const double dx = axis(a.x, a.ref_x, unit_.x);
     const double dy = axis(a.y, a.ref_y, unit_.y);
@@ -228,9 +227,9 @@ class JodreyToryState {
   Vec3 inverse_unit_;  ///< 2^64 / L
   Vec3 unit32_;        ///< engine length of one reference unit, L / 2^32
   std::vector<Sphere> spheres_;
-  ReferenceGrid grid_;   ///< spheres filed by reference centre
-  VerletLists lists_;    ///< symmetric: j in list(i) <=> i in list(j)
-  IndexedHeap heap_;     ///< spheres by key: the top is one sphere of the worst pair
+  ReferenceGrid grid_;  ///< spheres filed by reference centre
+  VerletLists lists_;   ///< symmetric: j in list(i) <=> i in list(j)
+  IndexedHeap heap_;    ///< spheres by key: the top is one sphere of the worst pair
 
   // Bookkeeping kept between iterations so that the loop never allocates.
   std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed, base+2: needs a rescan
@@ -239,15 +238,15 @@ class JodreyToryState {
   std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
   std::vector<std::uint32_t> new_entries_;
 
-  double volume_factor_ = 0.0;  ///< phi_n = volume_factor_ * r_out^3
-  double initial_outer_ = 0.0;  ///< r~_out(0)
-  double tau_ = 1.0;            ///< r~_out / r~_out(0) of Eq. 1
-  double base_step_ = 0.0;      ///< delta / N of Eq. 1
-  int contraction_exponent_ = 0;            ///< j of Eq. 1 for the current decade of the gap
-  double contraction_step_ = 0.0;           ///< (1/2)^j delta / N
-  double decade_upper_ = -1.0;              ///< j holds while decade_lower_ < gap <= decade_upper_
+  double volume_factor_ = 0.0;     ///< phi_n = volume_factor_ * r_out^3
+  double initial_outer_ = 0.0;     ///< r~_out(0)
+  double tau_ = 1.0;               ///< r~_out / r~_out(0) of Eq. 1
+  double base_step_ = 0.0;         ///< delta / N of Eq. 1
+  int contraction_exponent_ = 0;   ///< j of Eq. 1 for the current decade of the gap
+  double contraction_step_ = 0.0;  ///< (1/2)^j delta / N
+  double decade_upper_ = -1.0;     ///< j holds while decade_lower_ < gap <= decade_upper_
   double decade_lower_ = 0.0;
-  double outer_ = 0.0;          ///< r~_out
+  double outer_ = 0.0;  ///< r~_out
   double skin_ = 0.0;
   double half_skin2_ = 0.0;
   double initial_nominal_ = 1.0;
@@ -265,9 +264,9 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   parameters_.validate();
   const auto* box = dynamic_cast<const geometry::PeriodicBox*>(&container);
   if (box == nullptr) {
-    throw std::invalid_argument(fmt::format(
-        "JodreyTory: container shape '{}' is not supported yet (only periodic_box)",
-        container.shape()));
+    throw std::invalid_argument(
+        fmt::format("JodreyTory: container shape '{}' is not supported yet (only periodic_box)",
+                    container.shape()));
   }
   box_ = std::make_unique<geometry::PeriodicBox>(*box);
   psd::validate_diameters(diameters_, "JodreyTory");
@@ -278,8 +277,8 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
         fmt::format("JodreyTory: at most {} spheres (got {})", VerletLists::MAX_ITEMS, n));
   }
   if (!start_centres.empty() && start_centres.size() != n) {
-    throw std::invalid_argument(fmt::format("JodreyTory: {} start centres for {} spheres",
-                                            start_centres.size(), n));
+    throw std::invalid_argument(
+        fmt::format("JodreyTory: {} start centres for {} spheres", start_centres.size(), n));
   }
 
   const double d_max = *std::max_element(diameters_.begin(), diameters_.end());
@@ -635,9 +634,10 @@ Packing JodreyToryState::finish() {
   const double tracked = inner();
   const double search_scale = std::isfinite(tracked) ? tracked : outer_;
   double final_inner = search_scale;
-  grid::for_each_close_pair(centres, box_->bounding_box(), {true, true, true},
-                            2.0 * search_scale, [&](std::uint32_t i, std::uint32_t j, double d) {
-                              final_inner = std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
+  grid::for_each_close_pair(centres, box_->bounding_box(), {true, true, true}, 2.0 * search_scale,
+                            [&](std::uint32_t i, std::uint32_t j, double d) {
+                              final_inner =
+                                  std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
                             });
 
   Packing packing;
@@ -703,9 +703,7 @@ std::size_t JodreyTory::size() const { return state_->size(); }
 std::uint64_t JodreyTory::iterations() const { return state_->iterations(); }
 double JodreyTory::outer_radius_scale() const { return state_->outer(); }
 double JodreyTory::inner_radius_scale() const { return state_->inner(); }
-std::pair<std::size_t, std::size_t> JodreyTory::worst_pair() const {
-  return state_->worst_pair();
-}
+std::pair<std::size_t, std::size_t> JodreyTory::worst_pair() const { return state_->worst_pair(); }
 double JodreyTory::nominal_packing_fraction() const { return state_->nominal(); }
 double JodreyTory::true_packing_fraction() const { return state_->true_fraction(); }
 double JodreyTory::size_factor(std::size_t i) const { return state_->size_factor(i); }

@@ -9,12 +9,12 @@ namespace pebblepack::packing {
 
 void JodreyToryParameters::validate() const {
   if (!(contraction_rate > 0.0 && contraction_rate < 1.0)) {
-    throw std::invalid_argument(fmt::format(
-        "jodrey_tory.contraction_rate must lie in (0, 1) (got {})", contraction_rate));
+    throw std::invalid_argument(
+        fmt::format("jodrey_tory.contraction_rate must lie in (0, 1) (got {})", contraction_rate));
   }
   if (move_exponent < 0 || move_exponent > 3) {
-    throw std::invalid_argument(fmt::format(
-        "jodrey_tory.move_exponent must be one of 0, 1, 2, 3 (got {})", move_exponent));
+    throw std::invalid_argument(
+        fmt::format("jodrey_tory.move_exponent must be one of 0, 1, 2, 3 (got {})", move_exponent));
   }
   if (!(verlet_skin > 0.0 && verlet_skin <= 2.0)) {
     throw std::invalid_argument(

@@ -13,8 +13,8 @@ double max_relative_overlap(const std::vector<core::Vec3>& centres,
                             const std::vector<double>& radii,
                             const geometry::Container& container) {
   if (centres.size() != radii.size()) {
-    throw std::invalid_argument(fmt::format("max_relative_overlap: {} centres but {} radii",
-                                            centres.size(), radii.size()));
+    throw std::invalid_argument(
+        fmt::format("max_relative_overlap: {} centres but {} radii", centres.size(), radii.size()));
   }
   if (centres.size() < 2) return 0.0;
   const double largest = *std::max_element(radii.begin(), radii.end());

@@ -235,22 +235,21 @@ std::vector<GridCase> with(std::vector<GridCase> cases, const std::vector<GridCa
 
 INSTANTIATE_TEST_SUITE_P(
     Boxes, CellGridCases,
-    ::testing::ValuesIn(with(
-        COMMON_CASES,
-        {// Cells wider than half the edge: one cell along y, two along z (for_each_near only).
-         GridCase{{1.0, 0.3, 0.5}, {true, true, true}, 0.2, 600, 0.0},
-         // Finer cells, searched over 5^3 and 7^3 blocks: 20 x 10 x 5 cells with span 2, and
-         // 5 cells (fewer than 2 span + 1 = 7) along z with span 3.
-         GridCase{{1.0, 0.5, 0.25}, {true, true, true}, 0.1, 1500, 0.0, 2},
-         GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
-         GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}})));
+    ::testing::ValuesIn(
+        with(COMMON_CASES,
+             {// Cells wider than half the edge: one cell along y, two along z (for_each_near only).
+              GridCase{{1.0, 0.3, 0.5}, {true, true, true}, 0.2, 600, 0.0},
+              // Finer cells, searched over 5^3 and 7^3 blocks: 20 x 10 x 5 cells with span 2, and
+              // 5 cells (fewer than 2 span + 1 = 7) along z with span 3.
+              GridCase{{1.0, 0.5, 0.25}, {true, true, true}, 0.1, 1500, 0.0, 2},
+              GridCase{{1.0, 0.8, 0.3}, {true, true, true}, 0.18, 1500, 1.0, 3},
+              GridCase{{1.0, 0.7, 0.9}, {true, false, false}, 0.15, 1500, 0.2, 2}})));
 
 INSTANTIATE_TEST_SUITE_P(
     Boxes, ClosePairCases,
-    ::testing::ValuesIn(with(
-        COMMON_CASES,
-        {// A cutoff just below half of the shortest edge (two cells along it).
-         GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}})));
+    ::testing::ValuesIn(with(COMMON_CASES,
+                             {// A cutoff just below half of the shortest edge (two cells along it).
+                              GridCase{{0.5, 1.0, 1.0}, {true, true, true}, 0.2499, 600, 0.0}})));
 
 TEST(CellGrid, OneOrTwoCellsAlongEveryAxisVisitEachItemExactlyOnce) {
   // With fewer than three cells per periodic axis the 3x3x3 block is the whole grid: every item
@@ -451,11 +450,9 @@ TEST(VerletLists, RemoveTakesOneCopyOfTheNeighbour) {
   lists.append(1, 4);
   lists.append(1, 9);
   lists.remove(1, 9);
-  EXPECT_EQ(contents(lists, 1),
-            (std::multiset<std::uint32_t>{7, 4, 9}));
+  EXPECT_EQ(contents(lists, 1), (std::multiset<std::uint32_t>{7, 4, 9}));
   lists.remove(1, 9);
-  EXPECT_EQ(contents(lists, 1),
-            (std::multiset<std::uint32_t>{7, 4}));
+  EXPECT_EQ(contents(lists, 1), (std::multiset<std::uint32_t>{7, 4}));
   lists.remove(1, 8);  // absent: no change
   EXPECT_EQ(lists.size(1), 2u);
   lists.remove(0, 7);  // another list: no change

@@ -24,13 +24,13 @@ struct Packing {
   double container_volume = 0.0;    ///< volume of the final container
 
   PackingStatus status = PackingStatus::converged;
-  std::uint64_t iterations = 0;              ///< Jodrey-Tory iterations performed
-  double packing_fraction = 0.0;             ///< final phi: sphere volume / container volume
+  std::uint64_t iterations = 0;                   ///< Jodrey-Tory iterations performed
+  double packing_fraction = 0.0;                  ///< final phi: sphere volume / container volume
   double initial_nominal_packing_fraction = 0.0;  ///< phi_n at the start (1 unless limited)
-  double inner_radius_scale = 0.0;   ///< final r~_in, in the engine's dimensionless units
-  double outer_radius_scale = 0.0;   ///< final r~_out, in the engine's dimensionless units
-  double length_scale = 0.0;         ///< physical length of one engine unit
-  double max_relative_overlap = 0.0; ///< largest overlap / contact distance found by verification
+  double inner_radius_scale = 0.0;    ///< final r~_in, in the engine's dimensionless units
+  double outer_radius_scale = 0.0;    ///< final r~_out, in the engine's dimensionless units
+  double length_scale = 0.0;          ///< physical length of one engine unit
+  double max_relative_overlap = 0.0;  ///< largest overlap / contact distance found by verification
 };
 
 }  // namespace pebblepack::packing
