@@ -29,6 +29,7 @@ add_library(pebblepack
   src/grid/cell_grid.cpp
   src/grid/verlet_lists.cpp
   src/packing/indexed_heap.cpp
+  src/packing/block_minimum.cpp
   src/packing/jodrey_tory_parameters.cpp
   src/packing/packing.cpp
   src/packing/jodrey_tory.cpp

@@ -15,7 +15,7 @@
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/grid/close_pairs.h"
 #include "pebblepack/grid/verlet_lists.h"
-#include "pebblepack/packing/indexed_heap.h"
+#include "pebblepack/packing/block_minimum.h"
 #include "pebblepack/packing/overlap_check.h"
 #include "pebblepack/psd/size_distribution.h"
 #include "reference_grid.h"
@@ -105,14 +105,14 @@ class JodreyToryState {
   /// Verifies and returns the packing; releases the neighbour lists and grid first, so the run
   /// cannot go on afterwards.
   Packing finish();
-  double inner() const { return std::sqrt(heap_.top_key()); }
+  double inner() const { return std::sqrt(minimum_.top_key()); }
   double nominal() const { return volume_factor_ * outer_ * outer_ * outer_; }
   double true_fraction() const {
     const double r = inner();
     return std::isfinite(r) ? volume_factor_ * r * r * r : INFINITE;
   }
   std::pair<std::size_t, std::size_t> worst_pair() const {
-    const std::uint32_t i = heap_.top();
+    const std::uint32_t i = minimum_.top();
     const std::uint32_t j = spheres_[i].nearest;
     return {std::min(i, j), std::max(i, j)};
   }
@@ -226,9 +226,9 @@ class JodreyToryState {
   Vec3 inverse_unit_;  ///< 2^64 / L
   Vec3 unit32_;        ///< engine length of one reference unit, L / 2^32
   std::vector<Sphere> spheres_;
-  ReferenceGrid grid_;  ///< spheres filed by reference centre
-  VerletLists lists_;   ///< symmetric: j in list(i) <=> i in list(j)
-  IndexedHeap heap_;    ///< spheres by key: the top is one sphere of the worst pair
+  ReferenceGrid grid_;    ///< spheres filed by reference centre
+  VerletLists lists_;     ///< symmetric: j in list(i) <=> i in list(j)
+  BlockMinimum minimum_;  ///< the smallest key: its sphere is one of the worst pair
 
   // Bookkeeping kept between iterations so that the loop never allocates.
   std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed, base+2: needs a rescan
@@ -394,7 +394,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     rescan(i);
     keys[i] = spheres_[i].key;
   }
-  heap_ = IndexedHeap(keys);
+  minimum_ = BlockMinimum(std::move(keys));
   changed_.reserve(256);
   to_rescan_.reserve(256);
   new_entries_.reserve(256);
@@ -535,7 +535,7 @@ bool JodreyToryState::step() {
   // 1. The worst overlap (Eq. 2): the sphere on top of the heap and its nearest neighbour,
   //    oriented from the lower index so that the move does not depend on which of the pair's
   //    two equal keys the heap holds on top.
-  std::uint32_t i = heap_.top();
+  std::uint32_t i = minimum_.top();
   std::uint32_t j = spheres_[i].nearest;
   if (j < i) std::swap(i, j);
   Sphere& a = spheres_[i];
@@ -569,7 +569,8 @@ bool JodreyToryState::step() {
   refresh_moved(i, j);
   refresh_moved(j, i);
   for (const std::uint32_t k : to_rescan_) rescan(k);
-  for (const std::uint32_t k : changed_) heap_.update(k, spheres_[k].key);
+  for (const std::uint32_t k : changed_) minimum_.set(k, spheres_[k].key);
+  minimum_.refresh();
   ++iterations_;
 #ifndef NDEBUG
   debug_self_check();

@@ -1,7 +1,7 @@
 pebblepack_add_test(test_core SOURCES test_random.cpp test_periodic_box.cpp test_size_distribution.cpp)
 pebblepack_add_test(test_grid SOURCES test_cell_grid.cpp)
 pebblepack_add_test(test_packing SOURCES test_indexed_heap.cpp test_jodrey_tory_step.cpp
-                    test_overlap_check.cpp test_reference_grid.cpp)
+                    test_overlap_check.cpp test_reference_grid.cpp test_block_minimum.cpp)
 # The engine's internal reference grid is tested directly.
 target_include_directories(test_packing PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_subdirectory(io)
@@ -14,6 +14,7 @@ add_executable(test_debug_self_check test_debug_self_check.cpp
   ${PROJECT_SOURCE_DIR}/src/grid/cell_grid.cpp
   ${PROJECT_SOURCE_DIR}/src/grid/verlet_lists.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/indexed_heap.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/block_minimum.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_parameters.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/packing.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory.cpp
