@@ -156,6 +156,22 @@ TEST(OverlapCheck, PlantedOverlapsOfKnownSizeAreFoundExactly) {
   EXPECT_NEAR(brute_force_overlap(c, r, edges, {true, true, true}), 0.03, 1e-12);
 }
 
+/// Removes the spheres within 0.1 of `a` (minimum image) and adds spheres of radius 0.01 at a
+/// and b, so that the planted pair is the only overlap near them.
+void plant_pair(std::vector<Vec3>& c, std::vector<double>& r, const PeriodicBox& box, const Vec3& a,
+                const Vec3& b) {
+  for (std::size_t k = c.size(); k-- > 0;) {
+    if (pebblepack::core::norm(box.minimum_image(c[k], a)) < 0.1) {
+      c.erase(c.begin() + static_cast<long>(k));
+      r.erase(r.begin() + static_cast<long>(k));
+    }
+  }
+  c.push_back(a);
+  r.push_back(0.01);
+  c.push_back(b);
+  r.push_back(0.01);
+}
+
 TEST(OverlapCheck, OverlapOnlyThroughThePeriodicBoundaryIsFound) {
   RandomEngine engine = make_random_engine(33);
   const Vec3 edges{1.0, 1.2, 0.8};
@@ -170,16 +186,7 @@ TEST(OverlapCheck, OverlapOnlyThroughThePeriodicBoundaryIsFound) {
   // relative overlap (0.02 - 0.01) / 0.02 = 0.5; inside the box they are 1.19 apart.
   const Vec3 a{0.3, 0.004, 0.3};
   const Vec3 b{0.3, 1.2 - 0.006, 0.3};
-  for (std::size_t k = c.size(); k-- > 0;) {
-    if (pebblepack::core::norm(box.minimum_image(c[k], a)) < 0.1) {
-      c.erase(c.begin() + static_cast<long>(k));
-      r.erase(r.begin() + static_cast<long>(k));
-    }
-  }
-  c.push_back(a);
-  r.push_back(0.01);
-  c.push_back(b);
-  r.push_back(0.01);
+  plant_pair(c, r, box, a, b);
   EXPECT_NEAR(max_relative_overlap(c, r, box), 0.5, 1e-12);
   EXPECT_NEAR(max_relative_overlap(c, r, only_y_periodic), 0.5, 1e-12);
   EXPECT_EQ(max_relative_overlap(c, r, walled), 0.0);
@@ -187,16 +194,7 @@ TEST(OverlapCheck, OverlapOnlyThroughThePeriodicBoundaryIsFound) {
   // sqrt(3) * 0.01 = 0.01732 against a contact distance of 0.02.
   const Vec3 lo{0.005, 0.005, 0.005};
   const Vec3 hi{1.0 - 0.005, 1.2 - 0.005, 0.8 - 0.005};
-  for (std::size_t k = c.size(); k-- > 0;) {
-    if (pebblepack::core::norm(box.minimum_image(c[k], lo)) < 0.1) {
-      c.erase(c.begin() + static_cast<long>(k));
-      r.erase(r.begin() + static_cast<long>(k));
-    }
-  }
-  c.push_back(lo);
-  r.push_back(0.01);
-  c.push_back(hi);
-  r.push_back(0.01);
+  plant_pair(c, r, box, lo, hi);
   const double corner = (0.02 - std::sqrt(3.0) * 0.01) / 0.02;
   EXPECT_NEAR(max_relative_overlap(c, r, box), std::max(0.5, corner), 1e-12);
   EXPECT_NEAR(brute_force_overlap(c, r, edges, {true, true, true}), 0.5, 1e-12);

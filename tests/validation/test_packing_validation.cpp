@@ -154,17 +154,22 @@ TEST(PackingValidation, NonCubicBox) {
   EXPECT_GT(p.packing_fraction, 0.55);
 }
 
+/// Mean final phi over seeds 1, 2, 3.
+double mean_packing_fraction(const PeriodicBox& box, const std::vector<double>& d, double delta) {
+  double mean = 0.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    mean += pack(box, d, delta, seed).packing_fraction / 3.0;
+  }
+  return mean;
+}
+
 TEST(PackingValidation, SlowerContractionPacksDenser) {
   // Mean phi over three seeds, N = 2000 equal spheres: delta = 1e-3 against 1e-2 (1e-4 would
   // take ~10 s per run).
   const PeriodicBox box;
   const auto d = pebblepack::psd::equal_diameters(2000, 1.0);
-  double fast = 0.0;
-  double slow = 0.0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    fast += pack(box, d, 1e-2, seed).packing_fraction / 3.0;
-    slow += pack(box, d, 1e-3, seed).packing_fraction / 3.0;
-  }
+  const double fast = mean_packing_fraction(box, d, 1e-2);
+  const double slow = mean_packing_fraction(box, d, 1e-3);
   EXPECT_GT(slow, fast) << "delta 1e-3: " << slow << ", delta 1e-2: " << fast;
 }
 
@@ -172,12 +177,8 @@ TEST(PackingValidation, SlowestContractionPacksDensest) {
   // The same from delta = 1e-3 to 1e-4, N = 1000 equal spheres (about 1.5 s per slow run).
   const PeriodicBox box;
   const auto d = pebblepack::psd::equal_diameters(1000, 1.0);
-  double fast = 0.0;
-  double slow = 0.0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    fast += pack(box, d, 1e-3, seed).packing_fraction / 3.0;
-    slow += pack(box, d, 1e-4, seed).packing_fraction / 3.0;
-  }
+  const double fast = mean_packing_fraction(box, d, 1e-3);
+  const double slow = mean_packing_fraction(box, d, 1e-4);
   EXPECT_GT(slow, fast) << "delta 1e-4: " << slow << ", delta 1e-3: " << fast;
   EXPECT_LE(slow, 0.66);
 }
