@@ -47,6 +47,8 @@ core::Vec3 PeriodicBox::minimum_image(const core::Vec3& a, const core::Vec3& b) 
 
 double PeriodicBox::volume() const { return edges_.x * edges_.y * edges_.z; }
 
+double PeriodicBox::inradius() const { return std::numeric_limits<double>::infinity(); }
+
 core::Aabb PeriodicBox::bounding_box() const { return {{0.0, 0.0, 0.0}, edges_}; }
 
 core::Vec3 PeriodicBox::sample_interior(core::RandomEngine& engine, double /*clearance*/) const {

@@ -24,13 +24,23 @@ class Container {
   virtual core::Aabb bounding_box() const = 0;
   /// Which of x, y, z wrap around.
   virtual std::array<bool, 3> periodic_axes() const = 0;
-  /// A point drawn uniformly from the points of the region at least `clearance` from every wall.
+  /// Whether the container's size follows from the final packing rather than being fixed: true
+  /// only for the dimensionless periodic box (DESIGN.md section 1).
+  virtual bool scales_with_packing() const { return false; }
+  /// Radius of the largest sphere that fits inside (infinity where no wall bounds the region):
+  /// the largest `clearance` sample_interior accepts.
+  virtual double inradius() const = 0;
+  /// A point drawn uniformly from the points of the region at least `clearance` from every wall
+  /// (0 <= clearance <= inradius(), else std::invalid_argument). Coordinates along periodic axes
+  /// lie in one period of the bounding box.
   virtual core::Vec3 sample_interior(core::RandomEngine& engine, double clearance) const = 0;
   /// Signed distance from `point` to the nearest wall, positive inside; `inward_normal`, if
   /// given, receives the unit normal of that wall pointing into the region.
   virtual double signed_distance(const core::Vec3& point, core::Vec3* inward_normal) const = 0;
-  /// The centre of a sphere of `radius` at `centre` after shifting it along the inward wall
-  /// normals until it no longer crosses any wall (paper section 4.1).
+  /// The centre of a sphere of `radius` (<= inradius()) at `centre` after shifting it along the
+  /// inward wall normals until it no longer crosses any wall (paper section 4.1): the result has
+  /// signed_distance >= radius. Returns `centre` unchanged, bit for bit, when the sphere already
+  /// clears every wall. Coordinates along periodic axes are never changed.
   virtual core::Vec3 push_inside(const core::Vec3& centre, double radius) const = 0;
   /// The same container with every length multiplied by `factor` (> 0).
   virtual std::unique_ptr<Container> scaled(double factor) const = 0;

@@ -21,6 +21,8 @@ class PeriodicBox final : public Container {
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return {true, true, true}; }
+  bool scales_with_packing() const override { return true; }
+  double inradius() const override;
   core::Vec3 sample_interior(core::RandomEngine& engine, double clearance) const override;
   double signed_distance(const core::Vec3& point, core::Vec3* inward_normal) const override;
   core::Vec3 push_inside(const core::Vec3& centre, double radius) const override;
