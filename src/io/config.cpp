@@ -426,7 +426,7 @@ class ConfigReader {
     const std::string shape = string_value("container.shape", *n);
     const auto is = [&](std::string_view s) { return s == shape; };
     if (std::any_of(std::begin(SUPPORTED_SHAPES), std::end(SUPPORTED_SHAPES), is)) {
-      return ContainerConfig{shape};
+      return ContainerConfig{shape, nullptr, {}, 1.0};
     }
     const std::string supported = list(std::begin(SUPPORTED_SHAPES), std::end(SUPPORTED_SHAPES));
     if (std::any_of(std::begin(PLANNED_SHAPES), std::end(PLANNED_SHAPES), is)) {

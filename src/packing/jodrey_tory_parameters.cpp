@@ -16,6 +16,11 @@ void JodreyToryParameters::validate() const {
     throw std::invalid_argument(
         fmt::format("jodrey_tory.move_exponent must be one of 0, 1, 2, 3 (got {})", move_exponent));
   }
+  if (target_packing_fraction != 0.0 &&
+      !(target_packing_fraction > 0.0 && target_packing_fraction < 1.0)) {
+    throw std::invalid_argument(fmt::format(
+        "jodrey_tory.target_packing_fraction must lie in (0, 1) (got {})", target_packing_fraction));
+  }
   if (!(verlet_skin > 0.0 && verlet_skin <= 2.0)) {
     throw std::invalid_argument(
         fmt::format("jodrey_tory.verlet_skin must lie in (0, 2] (got {})", verlet_skin));

@@ -6,6 +6,10 @@ std::string to_string(PackingStatus status) {
   switch (status) {
     case PackingStatus::converged:
       return "converged";
+    case PackingStatus::target_reached:
+      return "target reached";
+    case PackingStatus::not_reached:
+      return "not reached";
   }
   return "unknown";
 }

@@ -2,17 +2,24 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "pebblepack/geometry/container.h"
 #include "pebblepack/packing/jodrey_tory_parameters.h"
 
 namespace pebblepack::io {
 
 /// The `[container]` section of a pack config.
 struct ContainerConfig {
-  std::string shape = "periodic_box";  ///< shape name; only "periodic_box" is supported so far
+  std::string shape = "periodic_box";  ///< container.shape
+  /// The container built from the keys, in physical units; a periodic box has unit edges (it is
+  /// dimensionless, DESIGN.md section 1).
+  std::shared_ptr<const geometry::Container> container;
+  std::filesystem::path file;  ///< mesh: the STL file as resolved
+  double scale = 1.0;          ///< mesh: container.scale
 };
 
 /// The `[particles]` section as understood, echoed to summary.json.
@@ -24,6 +31,8 @@ struct SizeDistributionConfig {
   std::vector<double> volume_fractions;  ///< realised share of the sphere volume
   std::vector<double> requested_volume_fractions;  ///< binary: the fractions asked for
   std::filesystem::path file;                      ///< kind "file": the diameters file as resolved
+  /// particles.packing_fraction when N was derived from it (0 otherwise).
+  double requested_packing_fraction = 0.0;
 };
 
 /// A validated `pebblepack pack` configuration (TOML file plus `--set` overrides).

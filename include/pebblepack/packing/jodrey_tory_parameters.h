@@ -12,6 +12,9 @@ struct JodreyToryParameters {
   /// Verlet-list skin as a fraction of the mean start diameter, in (0, 2]: a tuning knob of the
   /// neighbour search that changes speed and memory, never the packing.
   double verlet_skin = 0.3;
+  /// phi* of the target packing fraction mode (DESIGN.md section 1), in (0, 1); 0 turns it off.
+  /// r~_out is never contracted below the r~* that gives phi*, and the run ends once r~_in >= r~*.
+  double target_packing_fraction = 0.0;
 
   /// Throws std::invalid_argument naming the parameter, the rule and the value if any is out of
   /// range.

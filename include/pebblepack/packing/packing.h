@@ -10,18 +10,26 @@ namespace pebblepack::packing {
 
 /// How a packing run ended.
 enum class PackingStatus {
-  converged,  ///< r_out <= r_in was reached: the packing is final
+  converged,       ///< r~_out <= r~_in was reached: the packing is final
+  target_reached,  ///< target mode: r~_in >= r~* was reached, so phi = phi* exactly
+  not_reached,     ///< target mode: phi* was not reached within the iteration budget; the packing
+                   ///< is the best (densest overlap-free state) found
 };
 
-/// Name of a status as written to summary.json ("converged").
+/// Name of a status as written to summary.json ("converged", "target reached", "not reached").
 std::string to_string(PackingStatus status);
 
 /// A finished packing in physical units, with the figures of the run that made it.
 struct Packing {
-  std::vector<core::Vec3> centres;  ///< sphere centres; periodic boxes: wrapped into [0, L)
+  std::vector<core::Vec3> centres;  ///< sphere centres; along periodic axes wrapped into [0, L)
   std::vector<double> radii;        ///< sphere radii, index-aligned with `centres`
-  core::Vec3 box_edges;             ///< periodic box: the final edge lengths Lx, Ly, Lz
+  core::Vec3 box_edges;             ///< periodic box: the final edge lengths Lx, Ly, Lz;
+                                    ///< other containers: the bounding box extent
   double container_volume = 0.0;    ///< volume of the final container
+  /// Realised diameters over requested ones (the same for every sphere): 1 for a periodic box,
+  /// whose size follows the spheres; in a fixed container, r~_final / r~_requested.
+  double diameter_scale = 1.0;
+  double target_packing_fraction = 0.0;  ///< phi* of target mode; 0 without a target
 
   PackingStatus status = PackingStatus::converged;
   std::uint64_t iterations = 0;                   ///< Jodrey-Tory iterations performed
