@@ -38,6 +38,7 @@ class TestBox final : public Container {
   double volume() const override { return edges_.x * edges_.y * edges_.z; }
   Aabb bounding_box() const override { return {{0, 0, 0}, edges_}; }
   std::array<bool, 3> periodic_axes() const override { return periodic_; }
+  double inradius() const override { return INFINITY; }
   Vec3 sample_interior(pebblepack::core::RandomEngine& engine, double) const override {
     return {uniform01(engine) * edges_.x, uniform01(engine) * edges_.y,
             uniform01(engine) * edges_.z};
