@@ -12,7 +12,6 @@
 #include <fmt/format.h>
 
 #include "pebblepack/core/random.h"
-#include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/grid/close_pairs.h"
 #include "pebblepack/grid/verlet_lists.h"
 #include "pebblepack/packing/block_minimum.h"
@@ -34,18 +33,32 @@ constexpr std::uint32_t NONE = 0xffffffffu;
 constexpr double STOP_TOLERANCE = 1e-12;
 /// Iterations between progress reports.
 constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
-/// 2^64 and 2^-64: a box edge is 2^64 position units.
+/// 2^64 and 2^-64: a periodic edge is 2^64 position units.
 constexpr double TWO_64 = 18446744073709551616.0;
 constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
+/// A walled axis of extent L is mapped onto WALLED_RANGE * L = 2^64 units with the container in
+/// the middle, [1.5 L, 2.5 L): differences of two coordinates then never wrap around, and a move
+/// that leaves the container for an instant (step 2, before the wall step) stays representable.
+constexpr double WALLED_RANGE = 4.0;
+constexpr double WALLED_FIRST = 1.5;
+/// Start radii are kept this fraction below the container's inradius where that limits them, so
+/// that the region the largest spheres may start in has a volume (DESIGN.md section 1, Start).
+constexpr double START_CLEARANCE_MARGIN = 1e-2;
+/// Target mode: iterations allowed once r~_out has reached r~*, as a multiple of the iterations
+/// it took to get there, and at least this many per sphere.
+constexpr std::uint64_t TARGET_BUDGET_FACTOR = 2;
+constexpr std::uint64_t TARGET_BUDGET_PER_SPHERE = 100;
 
 /// Everything the inner loop needs of one sphere, in one cache line.
 ///
 /// Centres are in position units: a periodic edge of length L is 2^64 units, so a coordinate is
 /// a uint64_t that wraps around the box by itself, the signed difference of two coordinates is
-/// the minimum image, and no position ever needs wrapping or an image shift. Every move changes
-/// a coordinate by a whole number of units (resolution L / 2^64 ~ 5e-20 L), so the trajectory
-/// is exactly the same whatever the neighbour lists do. The reference centre of the Verlet list
-/// is the centre's top 32 bits at the last rebuild (a resolution of L / 2^32 is plenty for it).
+/// the minimum image, and no position ever needs wrapping or an image shift. A walled axis maps
+/// 4 L onto 2^64 units (WALLED_RANGE), so that the same signed difference is the plain one.
+/// Every move changes a coordinate by a whole number of units (resolution L / 2^64 ~ 5e-20 L),
+/// so the trajectory is exactly the same whatever the neighbour lists do. The reference centre
+/// of the Verlet list is the centre's top 32 bits at the last rebuild (a resolution of L / 2^32
+/// is plenty for it).
 struct alignas(64) Sphere {
   std::uint64_t x, y, z;              ///< centre, position units
   double f;                           ///< size factor f_I
@@ -100,7 +113,12 @@ class JodreyToryState {
 
   /// Step 6: r~_out <= r~_in, within STOP_TOLERANCE relative. Exactly, rounding can leave r~_out
   /// a few ulp above r~_in with phi_n - phi_t rounded to 0, and Eq. 1 would then never contract.
-  bool finished() const { return outer_ <= inner() * (1.0 + STOP_TOLERANCE); }
+  /// Target mode: r~_in >= r~* (r~_out >= r~* always, so this includes step 6), or the iteration
+  /// budget is spent.
+  bool finished() const {
+    const double stop = target_ > 0.0 ? target_ : outer_;
+    return stop <= inner() * (1.0 + STOP_TOLERANCE) || iterations_ >= budget_end_;
+  }
   bool step();
   /// Verifies and returns the packing; releases the neighbour lists and grid first, so the run
   /// cannot go on afterwards.
@@ -128,11 +146,26 @@ class JodreyToryState {
   Vec3 centre(std::size_t i) const { return position(static_cast<std::uint32_t>(i)); }
 
  private:
-  /// Centre of sphere i in engine units, inside [0, L).
+  /// Centre of sphere i in the container's frame (engine units); along periodic axes within one
+  /// period of the bounding box.
   Vec3 position(std::uint32_t i) const {
     const Sphere& s = spheres_[i];
-    return {static_cast<double>(s.x) * unit_.x, static_cast<double>(s.y) * unit_.y,
-            static_cast<double>(s.z) * unit_.z};
+    return {origin_.x + static_cast<double>(s.x) * unit_.x,
+            origin_.y + static_cast<double>(s.y) * unit_.y,
+            origin_.z + static_cast<double>(s.z) * unit_.z};
+  }
+  /// Step 3: shifts sphere s, if its outer sphere crosses a wall, into the interior along the
+  /// wall's inward normal (paper section 4.1).
+  void apply_walls(Sphere& s) const {
+    const Vec3 p = {origin_.x + static_cast<double>(s.x) * unit_.x,
+                    origin_.y + static_cast<double>(s.y) * unit_.y,
+                    origin_.z + static_cast<double>(s.z) * unit_.z};
+    const Vec3 q = container_->push_inside(p, s.f * outer_);
+    if (q.x == p.x && q.y == p.y && q.z == p.z) return;
+    const Vec3 shift = q - p;
+    s.x += static_cast<std::uint64_t>(round_units(shift.x * inverse_unit_.x));
+    s.y += static_cast<std::uint64_t>(round_units(shift.y * inverse_unit_.y));
+    s.z += static_cast<std::uint64_t>(round_units(shift.z * inverse_unit_.z));
   }
   /// Minimum-image vector from sphere a to sphere b in engine units.
   Vec3 separation(const Sphere& a, const Sphere& b) const {
@@ -213,18 +246,23 @@ class JodreyToryState {
   /// of the spheres in its list up to date; `other`, the partner of the move, is left to its own
   /// pass.
   void refresh_moved(std::uint32_t moved, std::uint32_t other);
+  /// Target mode, r~_out = r~*: sets the iteration budget and keeps the best state.
+  void track_target_phase();
   void mark_changed(std::uint32_t k);
   void mark_rescan(std::uint32_t k);
   void next_stamp();
 
-  std::unique_ptr<geometry::PeriodicBox> box_;
+  std::unique_ptr<geometry::Container> container_;
+  std::array<bool, 3> periodic_{};
+  bool has_walls_ = false;  ///< whether any wall bounds the container (step 3 is needed)
   std::vector<double> diameters_;
   JodreyToryParameters parameters_;
   core::RandomEngine engine_;
 
-  Vec3 unit_;          ///< engine length of one position unit along each axis, L / 2^64
-  Vec3 inverse_unit_;  ///< 2^64 / L
-  Vec3 unit32_;        ///< engine length of one reference unit, L / 2^32
+  Vec3 origin_;        ///< container-frame coordinates of position 0 along each axis
+  Vec3 unit_;          ///< engine length of one position unit along each axis (L or 4 L) / 2^64
+  Vec3 inverse_unit_;  ///< 1 / unit_
+  Vec3 unit32_;        ///< engine length of one reference unit, (L or 4 L) / 2^32
   std::vector<Sphere> spheres_;
   ReferenceGrid grid_;    ///< spheres filed by reference centre
   VerletLists lists_;     ///< symmetric: j in list(i) <=> i in list(j)
@@ -246,6 +284,13 @@ class JodreyToryState {
   double decade_upper_ = -1.0;     ///< j holds while decade_lower_ < gap <= decade_upper_
   double decade_lower_ = 0.0;
   double outer_ = 0.0;  ///< r~_out
+  double target_ = 0.0;  ///< target mode: r~* that gives phi*; 0 otherwise
+  double minimum_tau_ = 0.0;  ///< r~* / r~_out(0): Eq. 1 never contracts below it
+  std::uint64_t budget_end_ = std::numeric_limits<std::uint64_t>::max();  ///< target mode
+  /// Target mode once r~_out = r~*: the densest overlap-free state seen, r~_in and centres.
+  double best_inner_ = 0.0;
+  std::uint64_t best_iteration_ = 0;
+  std::vector<std::array<std::uint64_t, 3>> best_centres_;
   double skin_ = 0.0;
   double half_skin2_ = 0.0;
   double initial_nominal_ = 1.0;
@@ -261,13 +306,9 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
       engine_(core::make_random_engine(parameters.seed)),
       lists_(0, 1) {
   parameters_.validate();
-  const auto* box = dynamic_cast<const geometry::PeriodicBox*>(&container);
-  if (box == nullptr) {
-    throw std::invalid_argument(
-        fmt::format("JodreyTory: container shape '{}' is not supported yet (only periodic_box)",
-                    container.shape()));
-  }
-  box_ = std::make_unique<geometry::PeriodicBox>(*box);
+  container_ = container.clone();
+  periodic_ = container_->periodic_axes();
+  has_walls_ = !(periodic_[0] && periodic_[1] && periodic_[2]);
   psd::validate_diameters(diameters_, "JodreyTory");
   const std::size_t n = diameters_.size();
   if (n < 2) throw std::invalid_argument("JodreyTory: at least 2 spheres are needed (got 1)");
@@ -281,25 +322,82 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
 
   const double d_max = *std::max_element(diameters_.begin(), diameters_.end());
-  const Vec3 edges = box_->edges();
-  const double volume = box_->volume();
-  unit_ = edges * INVERSE_TWO_64;
-  inverse_unit_ = {TWO_64 / edges.x, TWO_64 / edges.y, TWO_64 / edges.z};
-  unit32_ = edges * (1.0 / 4294967296.0);
+  const core::Aabb bounds = container_->bounding_box();
+  const Vec3 edges = bounds.extent();
+  const double volume = container_->volume();
+  const double inradius = container_->inradius();
+  // A fixed container must hold the largest spheres at their requested size.
+  if (!container_->scales_with_packing() && 0.5 * d_max > inradius) {
+    throw std::invalid_argument(fmt::format(
+        "JodreyTory: spheres of diameter {:g} cannot fit in the {} (the largest sphere that fits "
+        "has diameter {:g})",
+        d_max, container_->shape(), 2.0 * inradius));
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double range = periodic_[a] ? edges[a] : WALLED_RANGE * edges[a];
+    origin_[a] = bounds.lower[a] - (periodic_[a] ? 0.0 : WALLED_FIRST * edges[a]);
+    unit_[a] = range * INVERSE_TWO_64;
+    inverse_unit_[a] = TWO_64 / range;
+    unit32_[a] = range * (1.0 / 4294967296.0);
+  }
 
-  // Start positions: uniform in the box, then renumbered along a Morton curve so that spheres
-  // near in space are near in memory.
+  double sum_f3 = 0.0;
+  double sum_f = 0.0;
+  for (const double d : diameters_) {
+    const double f = d / d_max;
+    sum_f3 += f * f * f;
+    sum_f += f;
+  }
+  volume_factor_ = 4.0 / 3.0 * std::numbers::pi * sum_f3 / volume;
+  // r~_out(0) gives phi_n = 1 unless the caller fixes it or the container is too thin for it.
+  initial_outer_ = outer_radius_scale > 0.0 ? outer_radius_scale : std::cbrt(1.0 / volume_factor_);
+  initial_nominal_ = 1.0;  // by definition, not rounding
+  if (outer_radius_scale > 0.0 || initial_outer_ > inradius * (1.0 - START_CLEARANCE_MARGIN)) {
+    initial_outer_ = std::min(initial_outer_, inradius * (1.0 - START_CLEARANCE_MARGIN));
+    initial_nominal_ = volume_factor_ * initial_outer_ * initial_outer_ * initial_outer_;
+  }
+  outer_ = initial_outer_;
+  base_step_ = parameters_.contraction_rate / static_cast<double>(n);
+  skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
+  half_skin2_ = 0.25 * skin_ * skin_;
+  if (parameters_.target_packing_fraction > 0.0) {
+    target_ = std::cbrt(parameters_.target_packing_fraction / volume_factor_);
+    if (target_ > initial_outer_) {
+      throw std::invalid_argument(fmt::format(
+          "jodrey_tory.target_packing_fraction {} is above the start packing fraction {:.6g}, "
+          "the largest this container allows",
+          parameters_.target_packing_fraction, initial_nominal_));
+    }
+    minimum_tau_ = target_ / initial_outer_;
+  }
+
+  // The minimum image must be unique for every pair in reach.
+  const double reach = 2.0 * initial_outer_ + skin_;  // largest pair cutoff (f_max = 1)
+  for (int a = 0; a < 3; ++a) {
+    if (periodic_[a] && reach >= 0.5 * edges[a]) {
+      throw std::invalid_argument(fmt::format(
+          "JodreyTory: too few spheres for a periodic {} axis: the largest spheres' contact range "
+          "is {:.3f} of its edge at the start and must stay below 0.5 (got N = {}; use more "
+          "spheres)",
+          "xyz"[a], reach / edges[a], n));
+    }
+  }
+
+  // Start positions: uniform in the container, clear of the walls by the outer radius, then
+  // renumbered along a Morton curve so that spheres near in space are near in memory.
   std::vector<Vec3> centres = std::move(start_centres);
   const bool renumber = centres.empty();
   if (renumber) {
     centres.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) centres.push_back(box_->sample_interior(engine_, 0.0));
+    for (std::size_t i = 0; i < n; ++i) {
+      centres.push_back(container_->sample_interior(engine_, diameters_[i] / d_max * initial_outer_));
+    }
     std::vector<std::uint32_t> order(n);
     std::vector<std::uint32_t> code(n);
     for (std::size_t i = 0; i < n; ++i) {
       auto cell = [&](int a) {
-        return static_cast<std::uint32_t>(
-            std::min(1023.0, std::floor(centres[i][a] / edges[a] * 1024.0)));
+        const double t = (centres[i][a] - bounds.lower[a]) / edges[a];
+        return static_cast<std::uint32_t>(std::clamp(std::floor(t * 1024.0), 0.0, 1023.0));
       };
       code[i] = morton_code(cell(0), cell(1), cell(2));
     }
@@ -318,48 +416,25 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
 
   spheres_.resize(n);
-  double sum_f3 = 0.0;
-  double sum_f = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double f = diameters_[i] / d_max;
-    const Vec3 w = box_->wrap(centres[i]);
     auto units = [&](int a) {
-      return static_cast<std::uint64_t>(std::min(w[a] * inverse_unit_[a], 0x1.fffffffffffffp63));
+      double t = (centres[i][a] - origin_[a]) * inverse_unit_[a];
+      if (periodic_[a]) t -= TWO_64 * std::floor(t * INVERSE_TWO_64);
+      return static_cast<std::uint64_t>(std::clamp(t, 0.0, 0x1.fffffffffffffp63));
     };
     Sphere& sphere = spheres_[i];
     sphere.x = units(0);
     sphere.y = units(1);
     sphere.z = units(2);
-    sphere.f = f;
+    sphere.f = diameters_[i] / d_max;
     sphere.key = INFINITE;
     sphere.nearest = NONE;
     sphere.stamp = 0;
     sphere.mark = 0;
+    if (has_walls_) apply_walls(sphere);  // given start centres may lie too near a wall
     set_reference(sphere);
-    sum_f3 += f * f * f;
-    sum_f += f;
   }
   centres = {};  // the spheres hold the centres now; keep the peak memory down
-  volume_factor_ = 4.0 / 3.0 * std::numbers::pi * sum_f3 / volume;
-  // r~_out(0) gives phi_n = 1 unless the caller fixes it.
-  initial_outer_ = outer_radius_scale > 0.0 ? outer_radius_scale : std::cbrt(1.0 / volume_factor_);
-  outer_ = initial_outer_;
-  base_step_ = parameters_.contraction_rate / static_cast<double>(n);
-  initial_nominal_ = outer_radius_scale > 0.0 ? nominal() : 1.0;  // 1 by definition, not rounding
-  skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
-  half_skin2_ = 0.25 * skin_ * skin_;
-
-  // The minimum image must be unique for every pair in reach.
-  const double reach = 2.0 * initial_outer_ + skin_;  // largest pair cutoff (f_max = 1)
-  const double min_edge = std::min({edges.x, edges.y, edges.z});
-  if (reach >= 0.5 * min_edge) {
-    throw std::invalid_argument(fmt::format(
-        "JodreyTory: too few spheres for a periodic box: the largest spheres' contact range is "
-        "{:.3f} of the box edge at phi_n = 1 and must stay below 0.5 (got N = {}; use more "
-        "spheres)",
-        reach / min_edge, n));
-  }
-
   // Cells at least `reach` wide, so the 27 cells around a sphere hold all its candidates.
   std::array<std::uint32_t, 3> cells;
   for (int a = 0; a < 3; ++a) {
@@ -371,7 +446,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   {
     std::vector<ReferenceEntry> entries(n);
     for (std::uint32_t i = 0; i < n; ++i) entries[i] = reference_entry(i);
-    grid_ = ReferenceGrid(cells, entries);
+    grid_ = ReferenceGrid(cells, entries, periodic_);
   }
   // The lists are built in two passes, counting first, so that each gets room for its
   // neighbours at the start and an eighth more (most lists shrink as r~_out does; the few that
@@ -561,7 +636,11 @@ bool JodreyToryState::step() {
   const double move_j = omega - move_i;
   displace(a, u, -move_i);
   displace(b, u, move_j);
-  // 3. Walls: none in a periodic box.
+  // 3. Walls: a moved sphere crossing one is shifted back inside along the inward normal.
+  if (has_walls_) {
+    apply_walls(a);
+    apply_walls(b);
+  }
 
   // 4. r~_in incrementally: only the moved spheres and their neighbours change.
   if (drift2(a) > half_skin2_) rebuild_list(i);
@@ -589,11 +668,35 @@ bool JodreyToryState::step() {
       decade_upper_ = contraction_exponent_ == 0 ? INFINITE : std::pow(10.0, -j_exponent);
       decade_lower_ = std::pow(10.0, -j_exponent - 1.0);
     }
-    tau_ -= contraction_step_;
-    outer_ = tau_ * initial_outer_;
+    // Target mode: never below r~* (tau = minimum_tau_ gives r~_out = r~* exactly).
+    tau_ = std::max(tau_ - contraction_step_, minimum_tau_);
+    outer_ = tau_ == minimum_tau_ ? target_ : tau_ * initial_outer_;
   }
+  if (target_ > 0.0 && outer_ == target_) track_target_phase();
   // 6. Finished once r~_out <= r~_in.
   return !finished();
+}
+
+void JodreyToryState::track_target_phase() {
+  // Once r~_out has reached r~*, the run may go on only so long: phi* beyond what the rate can
+  // reach leaves overlaps that never clear, and that must end, with the best state kept.
+  if (budget_end_ == std::numeric_limits<std::uint64_t>::max()) {
+    const std::uint64_t n = spheres_.size();
+    budget_end_ = iterations_ + std::max(TARGET_BUDGET_FACTOR * iterations_,
+                                         TARGET_BUDGET_PER_SPHERE * n);
+  }
+  // The centres are copied when r~_in has grown, at most once every N/8 iterations, so that
+  // keeping the best costs O(1) per iteration.
+  const double r = inner();
+  const bool better = best_centres_.empty() || r > best_inner_ * (1.0 + 1e-9);
+  if (better && (best_centres_.empty() || iterations_ >= best_iteration_ + spheres_.size() / 8)) {
+    best_centres_.resize(spheres_.size());
+    for (std::size_t i = 0; i < spheres_.size(); ++i) {
+      best_centres_[i] = {spheres_[i].x, spheres_[i].y, spheres_[i].z};
+    }
+    best_inner_ = r;
+    best_iteration_ = iterations_;
+  }
 }
 
 void JodreyToryState::debug_self_check() const {
@@ -608,12 +711,17 @@ void JodreyToryState::debug_self_check() const {
 }
 
 double JodreyToryState::brute_force_inner() const {
+  // Independent of the position units: centres in the container frame, minimum image along the
+  // periodic axes by rounding.
+  const Vec3 edges = container_->bounding_box().extent();
   double best = INFINITE;
   const std::size_t n = spheres_.size();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec3 d = box_->minimum_image(position(static_cast<std::uint32_t>(i)),
-                                         position(static_cast<std::uint32_t>(j)));
+      Vec3 d = position(static_cast<std::uint32_t>(j)) - position(static_cast<std::uint32_t>(i));
+      for (int a = 0; a < 3; ++a) {
+        if (periodic_[a]) d[a] -= edges[a] * std::nearbyint(d[a] / edges[a]);
+      }
       best = std::min(best, core::norm(d) / (spheres_[i].f + spheres_[j].f));
     }
   }
@@ -621,46 +729,76 @@ double JodreyToryState::brute_force_inner() const {
 }
 
 Packing JodreyToryState::finish() {
+  const bool target_reached = target_ > 0.0 && target_ <= inner() * (1.0 + STOP_TOLERANCE);
+  const bool not_reached = target_ > 0.0 && !target_reached;
+  double search_scale = std::isfinite(inner()) ? inner() : outer_;
+  if (not_reached && !best_centres_.empty() && best_inner_ > inner()) {
+    for (std::size_t i = 0; i < spheres_.size(); ++i) {
+      spheres_[i].x = best_centres_[i][0];
+      spheres_[i].y = best_centres_[i][1];
+      spheres_[i].z = best_centres_[i][2];
+    }
+    search_scale = outer_;  // r~* exceeds r~_in of every state of the run
+  }
+  best_centres_ = {};
   lists_ = VerletLists(0, 1);
   grid_ = ReferenceGrid();
   const std::size_t n = spheres_.size();
+  const core::Aabb bounds = container_->bounding_box();
+  const Vec3 edges = bounds.extent();
   std::vector<Vec3> centres(n);
-  for (std::uint32_t i = 0; i < n; ++i) centres[i] = box_->wrap(position(i));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    Vec3 c = position(i);
+    for (int a = 0; a < 3; ++a) {
+      // Rounding can land a periodic coordinate exactly on the upper end of its period.
+      if (periodic_[a] && c[a] >= bounds.upper[a]) c[a] = bounds.lower[a];
+    }
+    centres[i] = c;
+  }
 
   // The tracked minimum is exact for pairs closer than r~_out; other pairs are not tracked, and
   // at the end the last contraction step can leave r~_in above r~_out. So take the final r~_in
-  // as the minimum of Eq. 2 over all pairs within the tracked minimum (f <= 1, so a search
+  // as the minimum of Eq. 2 over all pairs within the search scale (f <= 1, so a search
   // distance of twice that scale covers them), measured on the centres as they will be written.
-  const double tracked = inner();
-  const double search_scale = std::isfinite(tracked) ? tracked : outer_;
   double final_inner = search_scale;
-  grid::for_each_close_pair(centres, box_->bounding_box(), {true, true, true}, 2.0 * search_scale,
+  grid::for_each_close_pair(centres, bounds, periodic_, 2.0 * search_scale,
                             [&](std::uint32_t i, std::uint32_t j, double d) {
                               final_inner =
                                   std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
                             });
+  // Target reached: the radius scale is r~* exactly, so that phi = phi* (no pair is closer than
+  // r~* (f_I + f_J) by more than the stopping tolerance).
+  const double radius_scale = target_reached ? target_ : final_inner;
 
   Packing packing;
   const double d_max = *std::max_element(diameters_.begin(), diameters_.end());
-  packing.length_scale = d_max / (2.0 * final_inner);  // a sphere with f = 1 gets diameter d_max
+  // A periodic box takes the size that gives the spheres their requested diameters; a fixed
+  // container keeps its size, and the diameters scale instead.
+  const bool scale_free = container_->scales_with_packing();
+  packing.length_scale = scale_free ? d_max / (2.0 * radius_scale) : 1.0;
+  packing.diameter_scale = scale_free ? 1.0 : 2.0 * radius_scale / d_max;
   packing.centres.resize(n);
   packing.radii.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     packing.centres[i] = centres[i] * packing.length_scale;
-    packing.radii[i] = 0.5 * diameters_[i];
+    packing.radii[i] = 0.5 * diameters_[i] * packing.diameter_scale;
   }
-  const auto physical_box = box_->scaled(packing.length_scale);
-  packing.box_edges = box_->edges() * packing.length_scale;
-  packing.container_volume = physical_box->volume();
+  const auto physical = container_->scaled(packing.length_scale);
+  packing.box_edges = edges * packing.length_scale;
+  packing.container_volume = physical->volume();
   double sphere_volume = 0.0;
   for (double r : packing.radii) sphere_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   packing.packing_fraction = sphere_volume / packing.container_volume;
-  packing.status = PackingStatus::converged;
+  packing.status = target_reached ? PackingStatus::target_reached
+                   : not_reached  ? PackingStatus::not_reached
+                                  : PackingStatus::converged;
+  packing.target_packing_fraction = parameters_.target_packing_fraction;
   packing.iterations = iterations_;
   packing.initial_nominal_packing_fraction = initial_nominal_;
   packing.inner_radius_scale = final_inner;
   packing.outer_radius_scale = outer_;
-  packing.max_relative_overlap = verify_no_overlap(packing.centres, packing.radii, *physical_box);
+  packing.max_relative_overlap = verify_no_overlap(packing.centres, packing.radii, *physical);
+  packing.max_relative_wall_overlap = verify_inside(packing.centres, packing.radii, *physical);
   return packing;
 }
 

@@ -39,4 +39,31 @@ double verify_no_overlap(const std::vector<core::Vec3>& centres, const std::vect
   return worst;
 }
 
+double max_relative_wall_overlap(const std::vector<core::Vec3>& centres,
+                                 const std::vector<double>& radii,
+                                 const geometry::Container& container) {
+  if (centres.size() != radii.size()) {
+    throw std::invalid_argument(fmt::format("max_relative_wall_overlap: {} centres but {} radii",
+                                            centres.size(), radii.size()));
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const double d = container.signed_distance(centres[i], nullptr);
+    worst = std::max(worst, (radii[i] - d) / radii[i]);
+  }
+  return worst;
+}
+
+double verify_inside(const std::vector<core::Vec3>& centres, const std::vector<double>& radii,
+                     const geometry::Container& container, double relative_tolerance) {
+  const double worst = max_relative_wall_overlap(centres, radii, container);
+  if (worst > relative_tolerance) {
+    throw std::runtime_error(fmt::format(
+        "packing verification failed: a sphere crosses the wall of the {} by {:.3e} of its "
+        "radius (tolerance {:.1e})",
+        container.shape(), worst, relative_tolerance));
+  }
+  return worst;
+}
+
 }  // namespace pebblepack::packing

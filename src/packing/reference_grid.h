@@ -2,6 +2,7 @@
 
 // Internal to the Jodrey-Tory engine: the cell grid of the spheres' reference centres.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -10,25 +11,34 @@
 
 namespace pebblepack::packing {
 
-/// A sphere's reference centre in 32-bit position units (a periodic edge is 2^32 units) and
-/// its index, as a cell of the ReferenceGrid stores it.
+/// A sphere's reference centre in 32-bit position units (a periodic edge is 2^32 units; a walled
+/// axis spans WALLED_FIRST to WALLED_FIRST + 2^30 units) and its index, as a cell of the
+/// ReferenceGrid stores it.
 struct ReferenceEntry {
   std::uint32_t x, y, z;
   std::uint32_t item;
 };
 
-/// A periodic cell grid of reference centres, each cell's entries stored contiguously, so that
-/// rebuilding a Verlet list reads the candidates' centres from a few consecutive cache lines
-/// rather than from one line per candidate. Cells are found from the integer coordinates
-/// exactly: cell = (coordinate * cells) >> 32.
+/// A cell grid of reference centres, each cell's entries stored contiguously, so that rebuilding
+/// a Verlet list reads the candidates' centres from a few consecutive cache lines rather than
+/// from one line per candidate. Cells are found from the integer coordinates exactly: along a
+/// periodic axis cell = (coordinate * cells) >> 32 and the cells wrap around; along a walled
+/// axis the container spans [WALLED_FIRST, WALLED_FIRST + 2^30), cell =
+/// ((coordinate - WALLED_FIRST) * cells) >> 30 (clamped to the grid), and the cells end there.
 class ReferenceGrid {
  public:
+  /// First 32-bit unit of the container along a walled axis (the engine maps a walled axis of
+  /// extent L onto 4L, the container in the middle, so that differences never wrap).
+  static constexpr std::uint32_t WALLED_FIRST = 0x60000000u;
+
   ReferenceGrid() = default;
-  /// A grid of cells_per_axis[a] cells along axis a (each >= 1), holding `entries` filed by
-  /// their coordinates, each cell with room for its entries and an eighth more.
+  /// A grid of cells_per_axis[a] cells along axis a (each >= 1), periodic along the axes
+  /// `periodic` names, holding `entries` filed by their coordinates, each cell with room for its
+  /// entries and an eighth more.
   ReferenceGrid(std::array<std::uint32_t, 3> cells_per_axis,
-                const std::vector<ReferenceEntry>& entries)
-      : cells_(cells_per_axis) {
+                const std::vector<ReferenceEntry>& entries,
+                std::array<bool, 3> periodic = {true, true, true})
+      : cells_(cells_per_axis), periodic_(periodic) {
     std::vector<std::uint32_t> counts(static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2]);
     for (const ReferenceEntry& e : entries) ++counts[cell_of(e)];
     for (std::uint32_t& c : counts) c += c / 8 + 1;
@@ -38,10 +48,7 @@ class ReferenceGrid {
 
   /// Index of the cell holding position units (x, y, z).
   std::uint32_t cell_of(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
-    const auto cx = static_cast<std::uint32_t>((std::uint64_t{x} * cells_[0]) >> 32);
-    const auto cy = static_cast<std::uint32_t>((std::uint64_t{y} * cells_[1]) >> 32);
-    const auto cz = static_cast<std::uint32_t>((std::uint64_t{z} * cells_[2]) >> 32);
-    return (cz * cells_[1] + cy) * cells_[0] + cx;
+    return (axis_cell(z, 2) * cells_[1] + axis_cell(y, 1)) * cells_[0] + axis_cell(x, 0);
   }
   /// Index of the cell holding entry e.
   std::uint32_t cell_of(const ReferenceEntry& e) const { return cell_of(e.x, e.y, e.z); }
@@ -68,10 +75,7 @@ class ReferenceGrid {
   /// each cell once even where fewer than three cells span an axis.
   template <class F>
   void for_each_near(std::uint32_t x, std::uint32_t y, std::uint32_t z, F&& f) const {
-    const std::array<std::uint32_t, 3> c = {
-        static_cast<std::uint32_t>((std::uint64_t{x} * cells_[0]) >> 32),
-        static_cast<std::uint32_t>((std::uint64_t{y} * cells_[1]) >> 32),
-        static_cast<std::uint32_t>((std::uint64_t{z} * cells_[2]) >> 32)};
+    const std::array<std::uint32_t, 3> c = {axis_cell(x, 0), axis_cell(y, 1), axis_cell(z, 2)};
     std::array<std::array<std::uint32_t, 3>, 3> axis_cells;
     std::array<int, 3> axis_count;
     for (int a = 0; a < 3; ++a) {
@@ -79,6 +83,11 @@ class ReferenceGrid {
       if (n < 3) {
         for (std::uint32_t v = 0; v < n; ++v) axis_cells[a][v] = v;
         axis_count[a] = static_cast<int>(n);
+      } else if (!periodic_[a]) {
+        const std::uint32_t first = c[a] == 0 ? 0 : c[a] - 1;
+        const std::uint32_t last = c[a] + 1 == n ? c[a] : c[a] + 1;
+        axis_count[a] = 0;
+        for (std::uint32_t v = first; v <= last; ++v) axis_cells[a][axis_count[a]++] = v;
       } else {
         axis_cells[a] = {c[a] == 0 ? n - 1 : c[a] - 1, c[a], c[a] + 1 == n ? 0 : c[a] + 1};
         axis_count[a] = 3;
@@ -99,7 +108,17 @@ class ReferenceGrid {
   }
 
  private:
+  /// The cell along axis a of coordinate v.
+  std::uint32_t axis_cell(std::uint32_t v, int a) const {
+    if (periodic_[a]) return static_cast<std::uint32_t>((std::uint64_t{v} * cells_[a]) >> 32);
+    const std::int64_t offset = std::int64_t{v} - WALLED_FIRST;
+    const std::uint64_t inside = static_cast<std::uint64_t>(
+        std::clamp<std::int64_t>(offset, 0, (std::int64_t{1} << 30) - 1));
+    return static_cast<std::uint32_t>((inside * cells_[a]) >> 30);
+  }
+
   std::array<std::uint32_t, 3> cells_{1, 1, 1};
+  std::array<bool, 3> periodic_{true, true, true};
   grid::FlatLists<ReferenceEntry> lists_;
 };
 

@@ -19,4 +19,16 @@ double max_relative_overlap(const std::vector<core::Vec3>& centres,
 double verify_no_overlap(const std::vector<core::Vec3>& centres, const std::vector<double>& radii,
                          const geometry::Container& container, double relative_tolerance = 1e-9);
 
+/// Largest depth by which a sphere crosses a wall of `container`, relative to its radius,
+/// max over spheres of (r_I - signed_distance(x_I)) / r_I, or 0 if every sphere is inside.
+double max_relative_wall_overlap(const std::vector<core::Vec3>& centres,
+                                 const std::vector<double>& radii,
+                                 const geometry::Container& container);
+
+/// Throws std::runtime_error if a sphere crosses a wall by more than `relative_tolerance` of its
+/// radius; returns max_relative_wall_overlap otherwise. Every packing is checked this way before
+/// the engine returns it.
+double verify_inside(const std::vector<core::Vec3>& centres, const std::vector<double>& radii,
+                     const geometry::Container& container, double relative_tolerance = 1e-9);
+
 }  // namespace pebblepack::packing

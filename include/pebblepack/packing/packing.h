@@ -39,6 +39,8 @@ struct Packing {
   double outer_radius_scale = 0.0;    ///< final r~_out, in the engine's dimensionless units
   double length_scale = 0.0;          ///< physical length of one engine unit
   double max_relative_overlap = 0.0;  ///< largest overlap / contact distance found by verification
+  /// Largest depth by which a sphere crosses a wall, relative to its radius (0 if none).
+  double max_relative_wall_overlap = 0.0;
 };
 
 }  // namespace pebblepack::packing
