@@ -106,4 +106,68 @@ TEST(ReferenceGrid, CellOfSplitsTheEdgeEvenly) {
   EXPECT_EQ(grid.cell_of(0, 0, 0xffffffffu), 2u * 4u + 0u);
 }
 
+/// An entry with walled axes (per `periodic`) inside the container's span [WALLED_FIRST,
+/// WALLED_FIRST + 2^30), periodic axes anywhere.
+ReferenceEntry random_mixed_entry(RandomEngine& engine, std::uint32_t item,
+                                  std::array<bool, 3> periodic) {
+  std::array<std::uint32_t, 3> c;
+  for (int a = 0; a < 3; ++a) {
+    const auto r = static_cast<std::uint32_t>(engine() >> 32);
+    c[a] = periodic[a] ? r : ReferenceGrid::WALLED_FIRST + (r >> 2);
+  }
+  return {c[0], c[1], c[2], item};
+}
+
+TEST(ReferenceGrid, WalledAxesFindEveryNeighbourOnceAndNeverWrap) {
+  for (const std::array<bool, 3> periodic :
+       {std::array<bool, 3>{false, false, false}, {true, true, false}, {false, false, true}}) {
+    for (const std::array<std::uint32_t, 3> cells :
+         {std::array<std::uint32_t, 3>{6, 5, 7}, {2, 3, 1}, {9, 9, 3}}) {
+      RandomEngine engine = make_random_engine(11, cells[0] * 10 + periodic[0] + 2 * periodic[2]);
+      std::vector<ReferenceEntry> entries;
+      for (std::uint32_t i = 0; i < 500; ++i) {
+        entries.push_back(random_mixed_entry(engine, i, periodic));
+      }
+      const ReferenceGrid grid(cells, entries, periodic);
+      for (int q = 0; q < 40; ++q) {
+        const ReferenceEntry query = random_mixed_entry(engine, 0, periodic);
+        std::map<std::uint32_t, int> seen;
+        grid.for_each_near(query.x, query.y, query.z,
+                           [&](const ReferenceEntry& e) { ++seen[e.item]; });
+        const std::array<std::uint32_t, 3> qc = {query.x, query.y, query.z};
+        for (const ReferenceEntry& e : entries) {
+          const std::array<std::uint32_t, 3> pc = {e.x, e.y, e.z};
+          bool near = true;    // within a cell width along every axis: must be found
+          bool across = false;  // walled axis farther than two cell widths: must not be
+          for (int a = 0; a < 3; ++a) {
+            // Separation in units of the axis span (2^32 periodic, 2^30 walled, no wrap).
+            const double s = periodic[a] ? axis_separation(qc[a], pc[a])
+                                         : (static_cast<double>(pc[a]) - qc[a]) / (UNITS / 4);
+            if (std::abs(s) >= 1.0 / cells[a]) near = false;
+            if (!periodic[a] && cells[a] >= 3 && std::abs(s) >= 2.0 / cells[a]) across = true;
+          }
+          if (near) {
+            EXPECT_EQ(seen.count(e.item), 1u) << "missed item " << e.item;
+          }
+          if (across) {
+            EXPECT_EQ(seen.count(e.item), 0u) << "wrapped to item " << e.item;
+          }
+        }
+        for (const auto& [item, count] : seen) EXPECT_EQ(count, 1) << "item " << item;
+      }
+    }
+  }
+}
+
+TEST(ReferenceGrid, WalledAxisCellsSpanTheContainerAndClampOutside) {
+  const ReferenceGrid grid({4, 1, 1}, {}, {false, true, true});
+  const std::uint32_t first = ReferenceGrid::WALLED_FIRST;
+  EXPECT_EQ(grid.cell_of(first, 0, 0), 0u);
+  EXPECT_EQ(grid.cell_of(first + 0x0fffffffu, 0, 0), 0u);
+  EXPECT_EQ(grid.cell_of(first + 0x10000000u, 0, 0), 1u);
+  EXPECT_EQ(grid.cell_of(first + 0x3fffffffu, 0, 0), 3u);
+  EXPECT_EQ(grid.cell_of(first - 5, 0, 0), 0u);            // just outside, below
+  EXPECT_EQ(grid.cell_of(first + 0x40000005u, 0, 0), 3u);  // just outside, above
+}
+
 }  // namespace
