@@ -25,6 +25,10 @@ target_compile_options(pebblepack_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_library(pebblepack
   src/geometry/periodic_box.cpp
+  src/geometry/box.cpp
+  src/geometry/cylinder.cpp
+  src/geometry/annulus.cpp
+  src/geometry/sphere.cpp
   src/psd/size_distribution.cpp
   src/grid/cell_grid.cpp
   src/grid/verlet_lists.cpp

@@ -1,11 +1,10 @@
 // Tests of the overlap verification (packing/overlap_check.h) against an O(N^2) brute force with
 // minimum-image distances, on random sphere sets with planted overlaps (some only through the
-// periodic boundary), and of the walled-axis case through a minimal test container.
+// periodic boundary), and of boxes with walled axes.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,47 +12,20 @@
 #include <gtest/gtest.h>
 
 #include "pebblepack/core/random.h"
-#include "pebblepack/geometry/container.h"
+#include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/packing/overlap_check.h"
 
 namespace {
 
-using pebblepack::core::Aabb;
 using pebblepack::core::make_random_engine;
 using pebblepack::core::RandomEngine;
 using pebblepack::core::uniform01;
 using pebblepack::core::Vec3;
-using pebblepack::geometry::Container;
+using pebblepack::geometry::Box;
 using pebblepack::geometry::PeriodicBox;
 using pebblepack::packing::max_relative_overlap;
 using pebblepack::packing::verify_no_overlap;
-
-/// A box [0, L] with chosen periodic axes, for the overlap check only (it reads just the
-/// bounding box and the periodic axes).
-class TestBox final : public Container {
- public:
-  TestBox(Vec3 edges, std::array<bool, 3> periodic) : edges_(edges), periodic_(periodic) {}
-  std::string shape() const override { return "test_box"; }
-  double volume() const override { return edges_.x * edges_.y * edges_.z; }
-  Aabb bounding_box() const override { return {{0, 0, 0}, edges_}; }
-  std::array<bool, 3> periodic_axes() const override { return periodic_; }
-  double inradius() const override { return INFINITY; }
-  Vec3 sample_interior(pebblepack::core::RandomEngine& engine, double) const override {
-    return {uniform01(engine) * edges_.x, uniform01(engine) * edges_.y,
-            uniform01(engine) * edges_.z};
-  }
-  double signed_distance(const Vec3&, Vec3*) const override { return 0.0; }
-  Vec3 push_inside(const Vec3& centre, double) const override { return centre; }
-  std::unique_ptr<Container> scaled(double factor) const override {
-    return std::make_unique<TestBox>(edges_ * factor, periodic_);
-  }
-  std::unique_ptr<Container> clone() const override { return std::make_unique<TestBox>(*this); }
-
- private:
-  Vec3 edges_;
-  std::array<bool, 3> periodic_;
-};
 
 /// max over pairs of (r_I + r_J - d) / (r_I + r_J), 0 if none is positive; d by minimum image
 /// over the 27 shifts along the periodic axes (centres inside the box).
@@ -107,8 +79,8 @@ TEST(OverlapCheck, RandomOverlappingSetsMatchBruteForce) {
   // Free random placement: many overlaps of all sizes, periodic boxes cubic and not.
   RandomEngine engine = make_random_engine(31);
   for (const Vec3& edges : {Vec3{1.0, 1.0, 1.0}, Vec3{1.0, 1.3, 0.7}}) {
-    const TestBox walled(edges, {false, false, false});
-    const TestBox mixed(edges, {true, false, true});
+    const Box walled(edges, {false, false, false});
+    const Box mixed(edges, {true, false, true});
     const PeriodicBox periodic(edges);
     for (int trial = 0; trial < 10; ++trial) {
       std::vector<Vec3> c;
@@ -177,8 +149,8 @@ TEST(OverlapCheck, OverlapOnlyThroughThePeriodicBoundaryIsFound) {
   RandomEngine engine = make_random_engine(33);
   const Vec3 edges{1.0, 1.2, 0.8};
   const PeriodicBox box(edges);
-  const TestBox walled(edges, {false, false, false});
-  const TestBox only_y_periodic(edges, {false, true, false});
+  const Box walled(edges, {false, false, false});
+  const Box only_y_periodic(edges, {false, true, false});
   std::vector<Vec3> c;
   std::vector<double> r;
   add_random_spheres(engine, edges, 200, 0.01, 0.02, c, r);

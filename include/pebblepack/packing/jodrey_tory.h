@@ -18,8 +18,11 @@ class JodreyToryState;
 /// The Jodrey-Tory random close packing algorithm for polydisperse spheres (Jodrey & Tory 1985,
 /// extended by Gan, Kamlah & Reimann 2010; DESIGN.md section 1).
 ///
-/// The engine works in dimensionless units: a periodic container is used at the aspect ratio
-/// given and the final packing is scaled so that the spheres have the requested diameters.
+/// A periodic box (Container::scales_with_packing) is dimensionless: it is used at the aspect
+/// ratio given and the final packing is scaled so that the spheres have the requested diameters.
+/// Any other container keeps its size, walls and periodic axes; the spheres keep their size
+/// ratios, and their final size follows from the run (Packing::diameter_scale) — or, in target
+/// mode, comes out as requested when phi* is what the requested sizes give.
 class JodreyTory {
  public:
   /// Typical memory the engine holds per sphere (bytes), for estimates before a run.
@@ -30,7 +33,7 @@ class JodreyTory {
   /// seed of `parameters`.
   JodreyTory(const geometry::Container& container, std::vector<double> diameters,
              const JodreyToryParameters& parameters);
-  /// Sets up a run from given start centres (engine units, inside `container`), for tests and
+  /// Sets up a run from given start centres (the container's frame, inside it), for tests and
   /// restarts; `outer_radius_scale` <= 0 means "the r~_out that gives phi_n = 1".
   JodreyTory(const geometry::Container& container, std::vector<double> diameters,
              const JodreyToryParameters& parameters, std::vector<core::Vec3> start_centres,
@@ -39,14 +42,16 @@ class JodreyTory {
   JodreyTory(JodreyTory&&) noexcept;
   JodreyTory& operator=(JodreyTory&&) noexcept;
 
-  /// Runs iterations until r~_out <= r~_in (to a relative 1e-12), then verifies and returns the
-  /// packing.
+  /// Runs iterations until r~_out <= r~_in (to a relative 1e-12) — in target mode until
+  /// r~_in >= r~* or the iteration budget is spent — then verifies (no overlaps, every sphere
+  /// inside) and returns the packing.
   /// `observer`, if given, receives progress reports.
   Packing run(core::ProgressObserver* observer = nullptr);
 
   /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
   bool step();
-  /// Whether r~_out <= r~_in (1 + 1e-12) holds: the stopping rule of step 6.
+  /// Whether the run is over: r~_out <= r~_in (1 + 1e-12) (step 6); in target mode r~_in >= r~*
+  /// (1 - 1e-12) or the iteration budget spent.
   bool finished() const;
 
   /// Number of spheres N.
