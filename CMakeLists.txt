@@ -29,6 +29,8 @@ add_library(pebblepack
   src/geometry/cylinder.cpp
   src/geometry/annulus.cpp
   src/geometry/sphere.cpp
+  src/geometry/triangle_bvh.cpp
+  src/geometry/triangle_mesh.cpp
   src/psd/size_distribution.cpp
   src/grid/cell_grid.cpp
   src/grid/verlet_lists.cpp
@@ -54,6 +56,7 @@ add_library(pebblepack_io
   src/io/summary_json.cpp
   src/io/diameters_file.cpp
   src/io/atomic_file.cpp
+  src/io/stl_reader.cpp
 )
 add_library(pebblepack::io ALIAS pebblepack_io)
 target_link_libraries(pebblepack_io PUBLIC pebblepack tomlplusplus::tomlplusplus

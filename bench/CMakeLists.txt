@@ -1,2 +1,6 @@
 add_executable(bench_pack bench_pack.cpp)
 target_link_libraries(bench_pack PRIVATE pebblepack pebblepack_warnings)
+
+add_executable(bench_containers bench_containers.cpp)
+target_link_libraries(bench_containers PRIVATE pebblepack pebblepack_io pebblepack_warnings)
+target_compile_definitions(bench_containers PRIVATE PEBBLEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -14,7 +15,14 @@
 
 #include <fmt/format.h>
 
+#include "pebblepack/geometry/annulus.h"
+#include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/cylinder.h"
+#include "pebblepack/geometry/periodic_box.h"
+#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/triangle_mesh.h"
 #include "pebblepack/io/diameters_file.h"
+#include "pebblepack/io/stl_reader.h"
 #include "pebblepack/psd/size_distribution.h"
 
 namespace pebblepack::io {
@@ -46,14 +54,14 @@ const std::vector<SectionSpec>& schema() {
   static const std::vector<SectionSpec> sections = {
       {"container",
        {{"shape", ""},
-        {"radius", NOT_FOR_PERIODIC_BOX},
-        {"height", NOT_FOR_PERIODIC_BOX},
-        {"inner_radius", NOT_FOR_PERIODIC_BOX},
-        {"outer_radius", NOT_FOR_PERIODIC_BOX},
-        {"size", NOT_FOR_PERIODIC_BOX},
-        {"periodic", NOT_FOR_PERIODIC_BOX},
-        {"file", NOT_FOR_PERIODIC_BOX},
-        {"scale", NOT_FOR_PERIODIC_BOX}}},
+        {"radius", ""},
+        {"height", ""},
+        {"inner_radius", ""},
+        {"outer_radius", ""},
+        {"size", ""},
+        {"periodic", ""},
+        {"file", ""},
+        {"scale", ""}}},
       {"particles",
        {{"count", ""},
         {"diameter", ""},
@@ -61,12 +69,12 @@ const std::vector<SectionSpec>& schema() {
         {"diameters", ""},
         {"volume_fractions", ""},
         {"diameters_file", ""},
-        {"packing_fraction", "is not supported yet (give particles.count)"}}},
+        {"packing_fraction", ""}}},
       {"jodrey_tory",
        {{"contraction_rate", ""},
         {"move_exponent", ""},
         {"seed", ""},
-        {"target_packing_fraction", "is not supported yet"}}},
+        {"target_packing_fraction", ""}}},
       {"output",
        {{"directory", ""},
         {"formats", "is not supported yet (packing.csv and summary.json are always written)"}}},
@@ -74,10 +82,32 @@ const std::vector<SectionSpec>& schema() {
   return sections;
 }
 
-constexpr std::string_view SUPPORTED_SHAPES[] = {"periodic_box"};
-constexpr std::string_view PLANNED_SHAPES[] = {"box", "cylinder", "annulus", "sphere", "mesh"};
+/// A container shape and the keys of [container] besides `shape` that it takes.
+struct ShapeSpec {
+  std::string_view name;
+  std::vector<std::string_view> required;
+  std::vector<std::string_view> optional;
+};
+
+const std::vector<ShapeSpec>& shapes() {
+  static const std::vector<ShapeSpec> specs = {
+      {"periodic_box", {}, {}},
+      {"box", {"size"}, {"periodic"}},
+      {"cylinder", {"radius", "height"}, {"periodic"}},
+      {"annulus", {"inner_radius", "outer_radius", "height"}, {"periodic"}},
+      {"sphere", {"radius"}, {}},
+      {"mesh", {"file"}, {"scale"}},
+  };
+  return specs;
+}
+
 constexpr std::string_view SUPPORTED_DISTRIBUTIONS[] = {"mono", "binary"};
 constexpr std::string_view PLANNED_DISTRIBUTIONS[] = {"discrete", "continuous", "tabulated"};
+
+/// The largest number of spheres: the engine indexes spheres with 32 bits.
+constexpr std::int64_t MAX_COUNT = 0xfffffffe;
+
+constexpr double PI = 3.14159265358979323846;
 
 /// The largest number of distinct diameters from a file that summary.json lists one by one.
 constexpr std::size_t MAX_LISTED_DIAMETERS = 64;
@@ -208,6 +238,15 @@ std::string list(const std::string_view* first, const std::string_view* last) {
   return text;
 }
 
+std::string join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string text;
+  for (const std::string& item : items) {
+    if (!text.empty()) text += separator;
+    text += item;
+  }
+  return text;
+}
+
 /// Parses one `--set section.key=value` override.
 struct Override {
   std::string section;
@@ -258,6 +297,12 @@ Override parse_override(const std::string& text) {
 }
 
 // ---------------------------------------------------------------------------------------------
+
+/// An error the reader has already placed (file and line, or --set text).
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 /// Validates a parsed config table and turns it into a PackConfig.
 class ConfigReader {
@@ -311,7 +356,7 @@ class ConfigReader {
 
   [[noreturn]] void fail(const std::string& full_key, const toml::node* node,
                          const std::string& message) const {
-    throw std::invalid_argument(fmt::format("{}: {}", where(full_key, node), message));
+    throw ConfigError(fmt::format("{}: {}", where(full_key, node), message));
   }
 
   const toml::node* find(std::string_view section, std::string_view key) const {
@@ -419,28 +464,161 @@ class ConfigReader {
   }
 
   ContainerConfig read_container() const {
+    std::vector<std::string> known;
+    for (const ShapeSpec& spec : shapes()) known.emplace_back(spec.name);
     const toml::node* n = find("container", "shape");
     if (!n) {
-      fail("container.shape", nullptr, "container.shape is missing (supported: \"periodic_box\")");
+      fail("container.shape", nullptr,
+           fmt::format("container.shape is missing (supported: {})", join(known, ", ")));
     }
     const std::string shape = string_value("container.shape", *n);
-    const auto is = [&](std::string_view s) { return s == shape; };
-    if (std::any_of(std::begin(SUPPORTED_SHAPES), std::end(SUPPORTED_SHAPES), is)) {
-      return ContainerConfig{shape, nullptr, {}, 1.0};
-    }
-    const std::string supported = list(std::begin(SUPPORTED_SHAPES), std::end(SUPPORTED_SHAPES));
-    if (std::any_of(std::begin(PLANNED_SHAPES), std::end(PLANNED_SHAPES), is)) {
+    const auto spec = std::find_if(shapes().begin(), shapes().end(),
+                                   [&](const ShapeSpec& s) { return s.name == shape; });
+    if (spec == shapes().end()) {
+      const auto hint = closest(shape, known);
       fail("container.shape", n,
-           fmt::format("container.shape \"{}\" is not supported yet (supported: {})", shape,
-                       supported));
+           fmt::format("container.shape \"{}\" is not a known shape{}", shape,
+                       hint ? fmt::format(" (did you mean \"{}\"?)", *hint)
+                            : fmt::format(" (supported: {})", join(known, ", "))));
     }
-    std::vector<std::string> known(std::begin(SUPPORTED_SHAPES), std::end(SUPPORTED_SHAPES));
-    known.insert(known.end(), std::begin(PLANNED_SHAPES), std::end(PLANNED_SHAPES));
-    const auto hint = closest(shape, known);
-    fail("container.shape", n,
-         fmt::format("container.shape \"{}\" is not a known shape{}", shape,
-                     hint ? fmt::format(" (did you mean \"{}\"?)", *hint)
-                          : fmt::format(" (supported: {})", supported)));
+    check_container_keys(*spec);
+
+    ContainerConfig c;
+    c.shape = shape;
+    // The constructors check their values again; the config has named the key of every value
+    // it checked itself, and anything left is reported against the shape.
+    try {
+      if (shape == "periodic_box") {
+        c.container = std::make_shared<const geometry::PeriodicBox>();
+      } else if (shape == "box") {
+        const std::vector<double> size = box_size();
+        c.container = std::make_shared<const geometry::Box>(core::Vec3{size[0], size[1], size[2]},
+                                                            periodic_axes(*spec));
+      } else if (shape == "cylinder") {
+        const double radius = length("radius");
+        const double height = length("height");
+        c.container =
+            std::make_shared<const geometry::Cylinder>(radius, height, periodic_axes(*spec)[2]);
+      } else if (shape == "annulus") {
+        const double inner = length("inner_radius");
+        const double outer = length("outer_radius");
+        const double height = length("height");
+        if (!(inner < outer)) {
+          fail("container.inner_radius", find("container", "inner_radius"),
+               fmt::format("container.inner_radius must be < container.outer_radius (got {} and "
+                           "{})",
+                           show(*find("container", "inner_radius")),
+                           show(*find("container", "outer_radius"))));
+        }
+        c.container = std::make_shared<const geometry::Annulus>(inner, outer, height,
+                                                                periodic_axes(*spec)[2]);
+      } else if (shape == "sphere") {
+        c.container = std::make_shared<const geometry::Sphere>(length("radius"));
+      } else {
+        read_mesh(c);
+      }
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const std::invalid_argument& e) {
+      fail("container.shape", n, fmt::format("container.shape = \"{}\": {}", shape, e.what()));
+    }
+    return c;
+  }
+
+  /// Rejects keys of [container] that `spec` does not take and requires those it needs.
+  void check_container_keys(const ShapeSpec& spec) const {
+    const auto takes = [&](std::string_view key) {
+      return std::find(spec.required.begin(), spec.required.end(), key) != spec.required.end() ||
+             std::find(spec.optional.begin(), spec.optional.end(), key) != spec.optional.end();
+    };
+    std::vector<std::string> own(spec.required.begin(), spec.required.end());
+    own.insert(own.end(), spec.optional.begin(), spec.optional.end());
+    for (const KeySpec& k : find_section("container")->keys) {
+      const toml::node* v = find("container", k.name);
+      if (k.name == "shape" || !v || takes(k.name)) continue;
+      const std::string full = fmt::format("container.{}", k.name);
+      if (spec.name == "periodic_box")
+        fail(full, v, fmt::format("{} {}", full, NOT_FOR_PERIODIC_BOX));
+      fail(full, v,
+           fmt::format("{} does not apply to container.shape = \"{}\" (its keys: {})", full,
+                       spec.name, join(own, ", ")));
+    }
+    std::vector<std::string> needed(spec.required.begin(), spec.required.end());
+    for (std::string_view key : spec.required) {
+      if (!find("container", key)) {
+        fail(fmt::format("container.{}", key), nullptr,
+             fmt::format("container.{} is missing (container.shape = \"{}\" needs {})", key,
+                         spec.name, join(needed, ", ")));
+      }
+    }
+  }
+
+  /// container.`key`: a finite number > 0.
+  double length(std::string_view key) const {
+    const std::string full = fmt::format("container.{}", key);
+    const toml::node* v = find("container", key);
+    const double x = number_value(full, *v, "a number > 0");
+    if (!(x > 0.0) || !std::isfinite(x)) {
+      fail(full, v, fmt::format("{} must be a finite number > 0 (got {})", full, show(*v)));
+    }
+    return x;
+  }
+
+  /// container.size: three finite numbers > 0.
+  std::vector<double> box_size() const {
+    const toml::node* v = find("container", "size");
+    const std::vector<double> size = numbers_value("container.size", *v, 3);
+    for (double x : size) {
+      if (!(x > 0.0) || !std::isfinite(x)) {
+        fail("container.size", v,
+             fmt::format("container.size must hold 3 finite numbers > 0 (got {})", show(*v)));
+      }
+    }
+    return size;
+  }
+
+  /// container.periodic: distinct axis names; cylinders and annuli wrap along z only.
+  std::array<bool, 3> periodic_axes(const ShapeSpec& spec) const {
+    std::array<bool, 3> axes = {false, false, false};
+    const toml::node* v = find("container", "periodic");
+    if (!v) return axes;
+    const bool z_only = spec.name != "box";
+    const auto bad = [&]() {
+      fail("container.periodic", v,
+           z_only ? fmt::format("container.periodic must be [] or [\"z\"] for container.shape = "
+                                "\"{}\" (got {})",
+                                spec.name, show(*v))
+                  : fmt::format("container.periodic must be an array of distinct axis names "
+                                "\"x\", \"y\", \"z\" (got {})",
+                                show(*v)));
+    };
+    const toml::array* a = v->as_array();
+    if (!a) bad();
+    for (const toml::node& element : *a) {
+      const auto* name = element.as_string();
+      if (!name) bad();
+      const std::string& axis = name->get();
+      const int i = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+      if (i < 0 || axes[static_cast<std::size_t>(i)] || (z_only && i != 2)) bad();
+      axes[static_cast<std::size_t>(i)] = true;
+    }
+    return axes;
+  }
+
+  /// container.file (relative to the config's folder) and container.scale: the STL mesh.
+  void read_mesh(ContainerConfig& c) const {
+    const toml::node* f = find("container", "file");
+    const fs::path given = string_value("container.file", *f);
+    if (given.empty()) fail("container.file", f, "container.file must not be empty");
+    if (find("container", "scale")) c.scale = length("scale");
+    c.file = given.is_absolute() ? given : source_.parent_path() / given;
+    try {
+      c.container = std::make_shared<const geometry::TriangleMesh>(read_stl(c.file, c.scale));
+    } catch (const std::invalid_argument& e) {
+      fail("container.file", f, fmt::format("container.file: {}", e.what()));
+    } catch (const std::runtime_error& e) {  // filesystem errors
+      fail("container.file", f, fmt::format("container.file: {}", e.what()));
+    }
   }
 
   /// particles.count if given: an integer > 0.
@@ -452,7 +630,6 @@ class ConfigReader {
       fail("particles.count", n,
            fmt::format("particles.count must be an integer > 0 (got {})", show(*n)));
     }
-    constexpr std::int64_t MAX_COUNT = 0xfffffffe;  // the engine indexes spheres with 32 bits
     if (count > MAX_COUNT) {
       fail("particles.count", n,
            fmt::format("particles.count must be at most {} (got {})", MAX_COUNT, show(*n)));
@@ -474,19 +651,76 @@ class ConfigReader {
     return d;
   }
 
+  /// particles.packing_fraction if given: a number in (0, 1), for a container of fixed volume
+  /// and without particles.count.
+  std::optional<double> read_packing_fraction(const ContainerConfig& container,
+                                              bool has_count) const {
+    const toml::node* n = find("particles", "packing_fraction");
+    if (!n) return std::nullopt;
+    const std::string key = "particles.packing_fraction";
+    if (container.container->scales_with_packing()) {
+      fail(key, n,
+           fmt::format("{} does not apply to container.shape = \"{}\" (a periodic box is "
+                       "dimensionless, it has no volume to fill: give particles.count)",
+                       key, container.shape));
+    }
+    if (has_count) {
+      fail(key, n,
+           fmt::format("{} cannot be combined with particles.count (give one of them: the "
+                       "count follows from the packing fraction)",
+                       key));
+    }
+    const double phi = number_value(key, *n, "a number in (0, 1)");
+    if (!(phi > 0.0 && phi < 1.0)) {
+      fail(key, n, fmt::format("{} must be a number in (0, 1) (got {})", key, show(*n)));
+    }
+    return phi;
+  }
+
+  /// N from particles.packing_fraction `phi`: the number of whole spheres of the requested
+  /// sizes (mean volume `mean_volume`) that fill at most `phi` of the container,
+  /// N = floor(phi V / mean_volume). Rounding down keeps the spheres at or above their requested
+  /// size when a target packing fraction is then met (less than 1/(3N) relative, DESIGN.md
+  /// section 1): for the paper's cylinder phi V / v = 8421.54 gives its N = 8421.
+  std::size_t derived_count(double phi, const ContainerConfig& container, double mean_volume,
+                            SizeDistributionConfig& psd) const {
+    const std::string key = "particles.packing_fraction";
+    const toml::node* n = find("particles", "packing_fraction");
+    const double volume = container.container->volume();
+    const double exact = phi * volume / mean_volume;
+    // A relative 1e-12 absorbs rounding in the product, so that an exact whole count stays whole.
+    const double whole = std::floor(exact * (1.0 + 1e-12));
+    if (!std::isfinite(exact) || whole > static_cast<double>(MAX_COUNT)) {
+      fail(key, n,
+           fmt::format("{} = {} gives {:.6g} spheres in the container (volume {:.6g}), more than "
+                       "the {} supported",
+                       key, show(*n), exact, volume, MAX_COUNT));
+    }
+    if (whole < 2.0) {
+      fail(key, n,
+           fmt::format("{} = {} gives {} sphere{} in the container (volume {:.6g}, {:.6g} spheres "
+                       "exactly): the Jodrey-Tory algorithm needs at least 2",
+                       key, show(*n), whole, whole == 1.0 ? "" : "s", volume, exact));
+    }
+    psd.requested_packing_fraction = phi;
+    return static_cast<std::size_t>(whole);
+  }
+
   void read_particles(PackConfig& config) const {
     const toml::node* diameter = find("particles", "diameter");
     const toml::node* distribution = find("particles", "distribution");
     const toml::node* diameters = find("particles", "diameters");
     const toml::node* fractions = find("particles", "volume_fractions");
     const toml::node* file = find("particles", "diameters_file");
-    const std::optional<std::size_t> count = read_count();
+    const toml::node* packing_fraction = find("particles", "packing_fraction");
+    std::optional<std::size_t> count = read_count();
     SizeDistributionConfig& psd = config.size_distribution;
 
     if (file) {
       for (const auto& [other, name] :
            {std::pair{diameter, "diameter"}, std::pair{distribution, "distribution"},
-            std::pair{diameters, "diameters"}, std::pair{fractions, "volume_fractions"}}) {
+            std::pair{diameters, "diameters"}, std::pair{fractions, "volume_fractions"},
+            std::pair{packing_fraction, "packing_fraction"}}) {
         if (other) {
           fail(fmt::format("particles.{}", name), other,
                fmt::format("particles.{} cannot be combined with particles.diameters_file", name));
@@ -525,12 +759,16 @@ class ConfigReader {
            "[particles] needs the sphere sizes: diameter = D (equal spheres), distribution = "
            "\"binary\" with diameters and volume_fractions, or diameters_file = \"PATH\"");
     }
-    if (!count) {
+    const std::optional<double> packing =
+        read_packing_fraction(config.container, count.has_value());
+    if (!count && !packing) {
       fail("particles.count", nullptr,
-           "particles.count is missing (the number of spheres, an integer > 0)");
+           config.container.container && config.container.container->scales_with_packing()
+               ? "particles.count is missing (the number of spheres, an integer > 0)"
+               : "particles.count is missing (the number of spheres, an integer > 0; or give "
+                 "particles.packing_fraction to derive it from the container volume)");
     }
     psd.kind = kind;
-    psd.count = *count;
 
     if (kind == "mono") {
       if (!diameter) {
@@ -545,6 +783,8 @@ class ConfigReader {
         }
       }
       const double d = positive_diameter("particles.diameter", *diameter, *diameter);
+      if (packing) count = derived_count(*packing, config.container, PI * d * d * d / 6.0, psd);
+      psd.count = *count;
       config.diameters = psd::equal_diameters(*count, d);
       psd.diameters = {d};
       psd.counts = {*count};
@@ -592,6 +832,15 @@ class ConfigReader {
       std::swap(d[0], d[1]);
       std::swap(phi[0], phi[1]);
     }
+    if (packing) {
+      // Spheres of volume v_k holding the shares phi_k of the sphere volume have the mean
+      // volume 1 / sum_k (phi_k / v_k).
+      const double v_large = PI * d[0] * d[0] * d[0] / 6.0;
+      const double v_small = PI * d[1] * d[1] * d[1] / 6.0;
+      const double mean = 1.0 / (phi[0] / v_large + phi[1] / v_small);
+      count = derived_count(*packing, config.container, mean, psd);
+    }
+    psd.count = *count;
     config.diameters = psd::binary_diameters(*count, d[0], d[1], phi[0]);
     const auto large = static_cast<std::size_t>(
         std::count(config.diameters.begin(), config.diameters.end(), d[0]));
@@ -663,6 +912,13 @@ class ConfigReader {
       const std::int64_t s = integer_value(key, *n, "an integer >= 0");
       if (s < 0) fail(key, n, fmt::format("{} must be an integer >= 0 (got {})", key, show(*n)));
       p.seed = static_cast<std::uint64_t>(s);
+    }
+    if (const toml::node* n = find("jodrey_tory", "target_packing_fraction")) {
+      const std::string key = "jodrey_tory.target_packing_fraction";
+      p.target_packing_fraction = number_value(key, *n, "a number in (0, 1)");
+      if (!(p.target_packing_fraction > 0.0 && p.target_packing_fraction < 1.0)) {
+        fail(key, n, fmt::format("{} must be a number in (0, 1) (got {})", key, show(*n)));
+      }
     }
     try {
       p.validate();

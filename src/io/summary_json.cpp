@@ -1,6 +1,7 @@
 #include "pebblepack/io/summary_json.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -9,6 +10,11 @@
 
 #include <fmt/format.h>
 
+#include "pebblepack/geometry/annulus.h"
+#include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/cylinder.h"
+#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/triangle_mesh.h"
 #include "pebblepack/io/atomic_file.h"
 
 namespace pebblepack::io {
@@ -64,6 +70,12 @@ class JsonWriter {
     key(name);
     begin_array();
     for (double x : xs) value(x, name);
+    end_array();
+  }
+  void member(std::string_view name, const std::vector<std::string>& ss) {
+    key(name);
+    begin_array();
+    for (const std::string& s : ss) value(s);
     end_array();
   }
   void member(std::string_view name, const std::vector<std::size_t>& ns) {
@@ -142,6 +154,57 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   return length;
 }
 
+/// Names of the periodic axes of `container`, e.g. ["x", "y"].
+std::vector<std::string> periodic_names(const geometry::Container& container) {
+  std::vector<std::string> names;
+  const std::array<bool, 3> axes = container.periodic_axes();
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (axes[i]) names.emplace_back(1, static_cast<char>('x' + i));
+  }
+  return names;
+}
+
+/// inputs.container: the shape, its keys as given and its volume. A periodic box gets its final
+/// edges instead (it is dimensionless while packing).
+void write_container(JsonWriter& json, const ContainerConfig& config,
+                     const packing::Packing& packing) {
+  json.key("container");
+  json.begin_object();
+  json.member("shape", config.shape);
+  const geometry::Container* c = config.container.get();
+  if (!c || c->scales_with_packing()) {
+    json.member("box_edges",
+                std::vector<double>{packing.box_edges.x, packing.box_edges.y, packing.box_edges.z});
+    json.end_object();
+    return;
+  }
+  if (const auto* box = dynamic_cast<const geometry::Box*>(c)) {
+    json.member("size", std::vector<double>{box->edges().x, box->edges().y, box->edges().z});
+    json.member("periodic", periodic_names(*c));
+  } else if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(c)) {
+    json.member("radius", cylinder->radius());
+    json.member("height", cylinder->height());
+    json.member("periodic", periodic_names(*c));
+  } else if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(c)) {
+    json.member("inner_radius", annulus->inner_radius());
+    json.member("outer_radius", annulus->outer_radius());
+    json.member("height", annulus->height());
+    json.member("periodic", periodic_names(*c));
+  } else if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(c)) {
+    json.member("radius", sphere->radius());
+  } else if (const auto* mesh = dynamic_cast<const geometry::TriangleMesh*>(c)) {
+    json.member("file", config.file.string());
+    json.member("scale", config.scale);
+    json.member("faces", static_cast<std::uint64_t>(mesh->faces().size()));
+  }
+  json.member("volume", c->volume());
+  json.end_object();
+}
+
+double max_of(const std::vector<double>& xs) {
+  return xs.empty() ? 0.0 : *std::max_element(xs.begin(), xs.end());
+}
+
 }  // namespace
 
 std::string json_string(std::string_view text) {
@@ -197,11 +260,7 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   json.begin_array();
   for (const std::string& o : config.overrides) json.value(o);
   json.end_array();
-  json.key("container");
-  json.begin_object();
-  json.member("shape", config.container.shape);
-  if (config.container.shape == "periodic_box") json.member("box_edges", edges());
-  json.end_object();
+  write_container(json, config.container, packing);
   json.key("size_distribution");
   json.begin_object();
   json.member("kind", psd.kind);
@@ -219,10 +278,16 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   if (!psd.requested_volume_fractions.empty()) {
     json.member("requested_volume_fractions", psd.requested_volume_fractions);
   }
+  if (psd.requested_packing_fraction > 0.0) {
+    json.member("requested_packing_fraction", psd.requested_packing_fraction);
+  }
   json.end_object();
   json.member("contraction_rate", config.jodrey_tory.contraction_rate);
   json.member("move_exponent", static_cast<std::uint64_t>(config.jodrey_tory.move_exponent));
   json.member("seed", static_cast<std::uint64_t>(config.jodrey_tory.seed));
+  if (config.jodrey_tory.target_packing_fraction > 0.0) {
+    json.member("target_packing_fraction", config.jodrey_tory.target_packing_fraction);
+  }
   json.end_object();
 
   json.member("N", static_cast<std::uint64_t>(packing.centres.size()));
@@ -234,6 +299,13 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   json.member("iterations", static_cast<std::uint64_t>(packing.iterations));
   json.member("wall_seconds", wall_seconds);
   json.member("status", packing::to_string(packing.status));
+  const double target = packing.target_packing_fraction > 0.0
+                            ? packing.target_packing_fraction
+                            : config.jodrey_tory.target_packing_fraction;
+  if (target > 0.0) json.member("target_packing_fraction", target);
+  json.member("diameter_scale", packing.diameter_scale);
+  json.member("requested_max_diameter", max_of(config.diameters));
+  json.member("realised_max_diameter", 2.0 * max_of(packing.radii));
   json.member("max_relative_overlap", packing.max_relative_overlap);
   json.member("container_volume", packing.container_volume);
   json.member("box_edges", edges());

@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,8 @@ class Sandbox {
   Sandbox& operator=(const Sandbox&) = delete;
 
   fs::path work() const { return root_ / "work"; }
+  /// The folder holding `work/`, for the test's own files.
+  fs::path root() const { return root_; }
 
   void write(const std::string& name, const std::string& content) const {
     std::ofstream(work() / name, std::ios::binary) << content;
@@ -122,7 +126,8 @@ std::size_t line_count(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
-void expect_valid_output(const fs::path& dir, std::size_t n) {
+void expect_valid_output(const fs::path& dir, std::size_t n,
+                         const std::string& status = "converged") {
   const fs::path csv = dir / "packing.csv";
   ASSERT_TRUE(fs::exists(csv));
   const std::string text = read_text(csv);
@@ -139,9 +144,10 @@ void expect_valid_output(const fs::path& dir, std::size_t n) {
   if (fs::exists(PYTHON)) {
     const std::string command = std::string(PYTHON) +
                                 " -c 'import json,sys; d=json.load(open(sys.argv[1])); "
-                                "assert d[\"status\"] == \"converged\"' " +
-                                quote(summary.string());
-    EXPECT_EQ(std::system(command.c_str()), 0) << "summary.json is not valid JSON";
+                                "assert d[\"status\"] == sys.argv[2]' " +
+                                quote(summary.string()) + " " + quote(status);
+    EXPECT_EQ(std::system(command.c_str()), 0)
+        << "summary.json is not valid JSON or its status is not " << status;
   }
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
@@ -220,6 +226,227 @@ TEST(Cli, DifferentSeedGivesADifferentPacking) {
             read_text(box.work() / "b" / "packing.csv"));
 }
 
+// ---------------------------------------------------------------------------------------------
+// Containers with walls and the target packing fraction mode. Every packing is checked against
+// closed forms: each sphere inside its container, no two spheres overlapping (brute force), and
+// the packing fraction equal to the sphere volume over the container volume.
+
+const double PI = 3.14159265358979323846;
+/// Relative tolerance of the checks (the engine verifies overlaps to 1e-9 of the contact
+/// distance).
+const double TOLERANCE = 1e-9;
+
+/// A top-level number of summary.json (members of the top-level object are indented by two).
+double summary_number(const std::string& summary, const std::string& key) {
+  const std::string pattern = "\n  \"" + key + "\": ";
+  const auto at = summary.find(pattern);
+  if (at == std::string::npos) throw std::runtime_error("summary.json has no " + key);
+  return std::strtod(summary.c_str() + at + pattern.size(), nullptr);
+}
+
+/// Runs the Python statements `check` with `d` the loaded `summary`; true if they pass (or if
+/// there is no Python to run them).
+bool summary_check(const Sandbox& box, const fs::path& summary, const std::string& check) {
+  if (!fs::exists(PYTHON)) return true;
+  const fs::path script = box.root() / "check.py";
+  std::ofstream(script) << "import json, math, sys\nd = json.load(open(sys.argv[1]))\n"
+                        << check << "\n";
+  const std::string command =
+      std::string(PYTHON) + " " + quote(script.string()) + " " + quote(summary.string());
+  return std::system(command.c_str()) == 0;
+}
+
+/// Brute force over all pairs: no two spheres closer than the sum of their radii (to the
+/// tolerance); `periods` gives the period along each axis, 0 where it does not wrap.
+void expect_no_overlap(const pebblepack::io::PackingCsv& p, const pebblepack::core::Vec3& periods) {
+  std::size_t overlaps = 0;
+  for (std::size_t i = 0; i < p.radii.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.radii.size(); ++j) {
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        double d = p.centres[j][a] - p.centres[i][a];
+        if (periods[a] > 0.0) d -= periods[a] * std::round(d / periods[a]);
+        d2 += d * d;
+      }
+      const double contact = p.radii[i] + p.radii[j];
+      if (std::sqrt(d2) < contact * (1.0 - TOLERANCE)) ++overlaps;
+    }
+  }
+  EXPECT_EQ(overlaps, 0u);
+}
+
+double sphere_volume(const pebblepack::io::PackingCsv& p) {
+  double v = 0.0;
+  for (double r : p.radii) v += 4.0 / 3.0 * PI * r * r * r;
+  return v;
+}
+
+/// Every sphere inside the cylinder x^2 + y^2 <= R^2, 0 <= z <= H.
+void expect_inside_cylinder(const pebblepack::io::PackingCsv& p, double radius, double height) {
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < p.radii.size(); ++i) {
+    const auto& c = p.centres[i];
+    const double r = p.radii[i];
+    if (std::hypot(c.x, c.y) + r > radius * (1.0 + TOLERANCE)) ++outside;
+    if (c.z - r < -TOLERANCE * height || c.z + r > height * (1.0 + TOLERANCE)) ++outside;
+  }
+  EXPECT_EQ(outside, 0u);
+}
+
+const std::string CYLINDER = R"([container]
+shape = "cylinder"
+radius = 0.01
+height = 0.02
+
+[particles]
+count = 300
+diameter = 2.0e-3
+
+[jodrey_tory]
+contraction_rate = 1e-2
+seed = 1
+)";
+
+TEST(Cli, PacksACylinder) {
+  Sandbox box;
+  box.write("cfg.toml", CYLINDER);
+  const RunResult r = box.run({"pack", "cfg.toml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const fs::path dir = box.work() / "out";
+  expect_valid_output(dir, 300);
+  EXPECT_THAT(r.out, HasSubstr("packed 300 spheres in a cylinder R = 0.01, H = 0.02\n"));
+  EXPECT_THAT(r.out, HasSubstr("largest diameter  "));
+  EXPECT_THAT(r.out, HasSubstr("(requested 0.002, scale "));
+
+  const auto p = pebblepack::io::read_packing_csv(dir / "packing.csv");
+  expect_inside_cylinder(p, 0.01, 0.02);
+  expect_no_overlap(p, {0.0, 0.0, 0.0});
+  const std::string summary = read_text(dir / "summary.json");
+  const double volume = PI * 0.01 * 0.01 * 0.02;
+  EXPECT_NEAR(summary_number(summary, "packing_fraction"), sphere_volume(p) / volume, 1e-9);
+  EXPECT_NEAR(summary_number(summary, "container_volume"), volume, 1e-9 * volume);
+  // Equal spheres: every radius is the requested one times the diameter scale.
+  const double scale = summary_number(summary, "diameter_scale");
+  for (double radius : p.radii) EXPECT_NEAR(radius, 1e-3 * scale, 1e-12);
+  EXPECT_TRUE(summary_check(box, dir / "summary.json", R"(
+k = d['inputs']['container']
+assert k == {'shape': 'cylinder', 'radius': 0.01, 'height': 0.02, 'periodic': [],
+             'volume': k['volume']}, k
+assert abs(k['volume'] - math.pi * 0.01**2 * 0.02) < 1e-18
+assert d['requested_max_diameter'] == 2e-3
+assert abs(d['realised_max_diameter'] - 2e-3 * d['diameter_scale']) < 1e-15
+assert 'target_packing_fraction' not in d and 'target_packing_fraction' not in d['inputs']
+)"));
+}
+
+TEST(Cli, PacksASlabBetweenTwoPlates) {
+  Sandbox box;
+  box.write("cfg.toml", R"([container]
+shape = "box"
+size = [0.01, 0.01, 0.008]
+periodic = ["x", "y"]
+[particles]
+count = 300
+diameter = 1.0e-3
+[jodrey_tory]
+contraction_rate = 1e-2
+)");
+  const RunResult r = box.run({"pack", "cfg.toml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path dir = box.work() / "out";
+  expect_valid_output(dir, 300);
+  EXPECT_THAT(r.out, HasSubstr("in a box 0.01 x 0.01 x 0.008 (periodic in x, y)\n"));
+  const auto p = pebblepack::io::read_packing_csv(dir / "packing.csv");
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < p.radii.size(); ++i) {
+    const auto& c = p.centres[i];
+    const double r = p.radii[i];
+    if (c.x < 0.0 || c.x >= 0.01 || c.y < 0.0 || c.y >= 0.01) ++outside;  // wrapped
+    if (c.z - r < -TOLERANCE * 0.008 || c.z + r > 0.008 * (1.0 + TOLERANCE)) ++outside;
+  }
+  EXPECT_EQ(outside, 0u);
+  expect_no_overlap(p, {0.01, 0.01, 0.0});
+  const std::string summary = read_text(dir / "summary.json");
+  EXPECT_NEAR(summary_number(summary, "packing_fraction"), sphere_volume(p) / 8e-7, 1e-9);
+  EXPECT_TRUE(summary_check(box, dir / "summary.json", R"(
+k = d['inputs']['container']
+assert k['shape'] == 'box' and k['size'] == [0.01, 0.01, 0.008] and k['periodic'] == ['x', 'y']
+)"));
+}
+
+TEST(Cli, TargetPackingFractionIsMetExactly) {
+  Sandbox box;
+  // delta = 1e-2 packs this narrow cylinder (D/d about 7) only to phi = 0.50; 1e-3 reaches 0.56.
+  box.write("cfg.toml", CYLINDER + "target_packing_fraction = 0.55\n");
+  const RunResult r = box.run({"pack", "cfg.toml", "--set", "jodrey_tory.contraction_rate=1e-3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const fs::path dir = box.work() / "out";
+  expect_valid_output(dir, 300, "target reached");
+  EXPECT_THAT(r.out, HasSubstr("target            0.55 (target reached)\n"));
+  const auto p = pebblepack::io::read_packing_csv(dir / "packing.csv");
+  expect_inside_cylinder(p, 0.01, 0.02);
+  expect_no_overlap(p, {0.0, 0.0, 0.0});
+  const double phi = sphere_volume(p) / (PI * 0.01 * 0.01 * 0.02);
+  EXPECT_NEAR(phi, 0.55, 0.55 * TOLERANCE);
+  const std::string summary = read_text(dir / "summary.json");
+  EXPECT_NEAR(summary_number(summary, "packing_fraction"), 0.55, 0.55 * TOLERANCE);
+  EXPECT_EQ(summary_number(summary, "target_packing_fraction"), 0.55);
+  EXPECT_TRUE(summary_check(box, dir / "summary.json", R"(
+assert d['inputs']['target_packing_fraction'] == 0.55
+)"));
+}
+
+TEST(Cli, PackingFractionDerivesTheCount) {
+  // V = pi 0.01^2 0.01, v = pi d^3 / 6 with d = 2 mm: 0.5 V / v = 375 spheres.
+  Sandbox box;
+  box.write("cfg.toml", R"([container]
+shape = "cylinder"
+radius = 0.01
+height = 0.01
+[particles]
+diameter = 2.0e-3
+packing_fraction = 0.5
+[jodrey_tory]
+contraction_rate = 1e-3
+target_packing_fraction = 0.5
+)");
+  const RunResult r = box.run({"pack", "cfg.toml", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path dir = box.work() / "out";
+  expect_valid_output(dir, 375, "target reached");
+  const auto p = pebblepack::io::read_packing_csv(dir / "packing.csv");
+  // Whole spheres at phi: the realised diameter is the requested one here (N is exact).
+  for (double radius : p.radii) EXPECT_NEAR(radius, 1e-3, 1e-12);
+  EXPECT_TRUE(summary_check(box, dir / "summary.json", R"(
+assert d['inputs']['size_distribution']['requested_packing_fraction'] == 0.5
+assert abs(d['diameter_scale'] - 1) < 1e-12, d['diameter_scale']
+)"));
+}
+
+TEST(Cli, UnreachableTargetExitsWithCodeThreeAndWritesTheBestPacking) {
+  Sandbox box;
+  std::string config = CYLINDER + "target_packing_fraction = 0.70\n";
+  config.replace(config.find("count = 300"), 11, "count = 100");
+  box.write("cfg.toml", config);
+  const RunResult r = box.run({"pack", "cfg.toml"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(line_count(r.err), 1u) << r.err;
+  EXPECT_THAT(r.err, StartsWith("pebblepack: target packing fraction 0.7 not reached (best "));
+  EXPECT_THAT(r.err, HasSubstr(" iterations); lower jodrey_tory.contraction_rate or the target\n"));
+  EXPECT_THAT(r.out, HasSubstr("target            0.7 (not reached)\n"));
+  const fs::path dir = box.work() / "out";
+  expect_valid_output(dir, 100, "not reached");
+  const auto p = pebblepack::io::read_packing_csv(dir / "packing.csv");
+  expect_inside_cylinder(p, 0.01, 0.02);
+  expect_no_overlap(p, {0.0, 0.0, 0.0});
+  const std::string summary = read_text(dir / "summary.json");
+  const double phi = summary_number(summary, "packing_fraction");
+  EXPECT_LT(phi, 0.70);
+  EXPECT_NEAR(phi, sphere_volume(p) / (PI * 0.01 * 0.01 * 0.02), 1e-9);
+}
+
 TEST(Cli, HelpAndVersion) {
   Sandbox box;
   const RunResult help = box.run({"--help"});
@@ -229,6 +456,7 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(pack_help.code, 0);
   EXPECT_THAT(pack_help.out, HasSubstr("--set"));
   EXPECT_THAT(pack_help.out, HasSubstr("--quiet"));
+  EXPECT_THAT(pack_help.out, HasSubstr("3 target packing fraction not reached"));
   const RunResult version = box.run({"--version"});
   EXPECT_EQ(version.code, 0);
   EXPECT_EQ(version.out, "pebblepack " PEBBLEPACK_VERSION "\n");
@@ -337,11 +565,78 @@ std::vector<BadInput> bad_inputs() {
        {},
        plus({"--set", "jodrey_tory.seed=-1"}),
        {"jodrey_tory.seed", "(got -1)"}},
-      {"UnsupportedShape",
-       with("\"periodic_box\"", "\"cylinder\""),
+      {"UnknownShape",
+       with("\"periodic_box\"", "\"cilinder\""),
        {},
        pack,
-       {"container.shape \"cylinder\" is not supported yet"}},
+       {"cfg.toml", "container.shape \"cilinder\" is not a known shape",
+        "did you mean \"cylinder\""}},
+      {"CylinderWithoutHeight",
+       with("\"periodic_box\"", "\"cylinder\"\nradius = 0.01"),
+       {},
+       pack,
+       {"cfg.toml",
+        "container.height is missing (container.shape = \"cylinder\" needs radius, "
+        "height)"}},
+      {"KeyNotForTheShape",
+       with("\"periodic_box\"", "\"sphere\"\nradius = 0.01\nheight = 0.02"),
+       {},
+       pack,
+       {"cfg.toml' line 4", "container.height does not apply to container.shape = \"sphere\""}},
+      {"KeyNotForThePeriodicBox",
+       SMALL,
+       {},
+       plus({"--set", "container.radius=0.01"}),
+       {"container.radius does not apply to container.shape = \"periodic_box\""}},
+      {"NegativeRadius",
+       with("\"periodic_box\"", "\"cylinder\"\nradius = -1\nheight = 0.02"),
+       {},
+       pack,
+       {"cfg.toml' line 3", "container.radius must be a finite number > 0 (got -1)"}},
+      {"BadPeriodicAxes",
+       with("\"periodic_box\"", "\"box\"\nsize = [0.01, 0.01, 0.01]\nperiodic = [\"x\", \"w\"]"),
+       {},
+       pack,
+       {"container.periodic must be an array of distinct axis names", "[\"x\", \"w\"]"}},
+      {"AnnulusInnerNotBelowOuter",
+       with("\"periodic_box\"",
+            "\"annulus\"\ninner_radius = 0.02\nouter_radius = 0.01\nheight = 0.02"),
+       {},
+       pack,
+       {"container.inner_radius must be < container.outer_radius (got 0.02 and 0.01)"}},
+      {"MissingMeshFile",
+       with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""),
+       {},
+       pack,
+       {"cfg.toml' line 3", "container.file: ", "bed.stl"}},
+      {"MalformedMeshFile",
+       with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""),
+       {{"bed.stl",
+         "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+         "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n"}},
+       pack,
+       {"container.file: ", "bed.stl"}},
+      {"PackingFractionInAPeriodicBox",
+       with("count = 300", "packing_fraction = 0.5"),
+       {},
+       pack,
+       {"particles.packing_fraction does not apply to container.shape = \"periodic_box\""}},
+      {"PackingFractionAndCount",
+       with("\"periodic_box\"", "\"sphere\"\nradius = 0.01"),
+       {},
+       plus({"--set", "particles.packing_fraction=0.5"}),
+       {"particles.packing_fraction cannot be combined with particles.count"}},
+      {"PackingFractionGivesTooFewSpheres",
+       "[container]\nshape = \"sphere\"\nradius = 1e-3\n[particles]\ndiameter = 2e-3\n"
+       "packing_fraction = 0.5\n",
+       {},
+       pack,
+       {"particles.packing_fraction = 0.5 gives 0 spheres in the container"}},
+      {"TargetOutOfRange",
+       SMALL,
+       {},
+       plus({"--set", "jodrey_tory.target_packing_fraction=1.2"}),
+       {"jodrey_tory.target_packing_fraction must be a number in (0, 1) (got 1.2)"}},
       {"MissingDiametersFile", from_file, {}, pack, {"diameters file 'd.txt'", "cannot open"}},
       {"MalformedDiametersFile",
        from_file,

@@ -1,6 +1,7 @@
 pebblepack_add_test(test_core SOURCES test_random.cpp test_periodic_box.cpp test_size_distribution.cpp)
 pebblepack_add_test(test_grid SOURCES test_cell_grid.cpp)
 pebblepack_add_test(test_containers SOURCES test_containers.cpp)
+pebblepack_add_test(test_triangle_mesh SOURCES test_triangle_mesh.cpp)
 pebblepack_add_test(test_packing SOURCES test_indexed_heap.cpp test_jodrey_tory_step.cpp
                     test_overlap_check.cpp test_reference_grid.cpp test_block_minimum.cpp)
 # The engine's internal reference grid is tested directly.

@@ -1,1 +1,2 @@
 pebblepack_add_test(test_validation SOURCES test_packing_validation.cpp)
+pebblepack_add_test(test_container_packing SOURCES test_container_packing.cpp LIBS pebblepack_io)

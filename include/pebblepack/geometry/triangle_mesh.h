@@ -48,9 +48,41 @@ class TriangleMesh final : public Container {
   std::unique_ptr<Container> clone() const override;
 
  private:
+  /// Coarse uniform grid of cubic cells over the bounding box holding the signed distance at each
+  /// cell centre: a point within a cell is at least that minus half the cell diagonal from the
+  /// surface (the distance is 1-Lipschitz), which lets far spheres skip the BVH.
+  struct ClearanceGrid {
+    core::Vec3 origin;                    ///< lower corner of cell (0, 0, 0)
+    double cell_size = 0.0;               ///< edge of a cubic cell
+    double inverse_cell_size = 0.0;       ///< 1 / cell_size
+    double half_diagonal = 0.0;           ///< half the diagonal of a cell
+    std::array<std::uint32_t, 3> cells{};  ///< cells along x, y, z
+    std::vector<double> centre_distance;  ///< signed distance at each centre, x fastest
+    /// Cells by decreasing upper bound of their largest signed distance (centre_distance plus
+    /// half_diagonal), and those bounds: the candidates sample_interior draws from.
+    std::vector<std::uint32_t> cells_by_upper_bound;
+    std::vector<double> upper_bounds;
+  };
+
+  void validate_and_orient();
+  void build_clearance_grid();
+  void find_inradius();
+  /// Index of the grid cell holding `point`, or false when it lies outside the grid.
+  bool locate_cell(const core::Vec3& point, std::uint32_t& cell) const;
+  core::Vec3 cell_centre(std::uint32_t cell) const;
+  core::Vec3 fall_back_towards_deepest_point(core::Vec3 point, double radius) const;
+
   std::vector<core::Vec3> vertices_;
   std::vector<Face> faces_;
   std::unique_ptr<TriangleBvh> bvh_;
+  core::Aabb bounding_box_;
+  double volume_ = 0.0;
+  /// Absolute length below which differences are floating-point noise (1e-12 of the mesh's
+  /// diagonal plus its largest coordinate magnitude).
+  double tolerance_ = 0.0;
+  double inradius_ = 0.0;
+  core::Vec3 deepest_point_;  ///< a point whose signed distance is >= inradius_
+  ClearanceGrid grid_;
 };
 
 }  // namespace pebblepack::geometry

@@ -14,12 +14,12 @@ namespace pebblepack::io {
 
 /// The `[container]` section of a pack config.
 struct ContainerConfig {
-  std::string shape = "periodic_box";  ///< container.shape
+  std::string shape = "periodic_box";  ///< container.shape (see geometry::Container::shape)
   /// The container built from the keys, in physical units; a periodic box has unit edges (it is
   /// dimensionless, DESIGN.md section 1).
   std::shared_ptr<const geometry::Container> container;
-  std::filesystem::path file;  ///< mesh: the STL file as resolved
-  double scale = 1.0;          ///< mesh: container.scale
+  std::filesystem::path file;  ///< mesh: the STL file as resolved (container.file)
+  double scale = 1.0;          ///< mesh: container.scale, applied to the file's coordinates
 };
 
 /// The `[particles]` section as understood, echoed to summary.json.
@@ -47,8 +47,10 @@ struct PackConfig {
 };
 
 /// Reads the TOML file `path`, applies `overrides` (each "section.key=value", the value parsed
-/// as a TOML value or else taken as a string) and validates everything. Relative paths inside
-/// the file (particles.diameters_file) are taken relative to the file's folder.
+/// as a TOML value or else taken as a string), validates everything and builds the container
+/// (reading its STL file for a mesh). Relative paths inside the file (particles.diameters_file,
+/// container.file) are taken relative to the file's folder. With particles.packing_fraction,
+/// N = floor(phi V / mean sphere volume) (to a relative 1e-12).
 /// Throws std::invalid_argument naming the file, key, rule and offending value.
 PackConfig read_pack_config(const std::filesystem::path& path,
                             const std::vector<std::string>& overrides = {});

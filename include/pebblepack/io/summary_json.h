@@ -10,8 +10,10 @@
 
 namespace pebblepack::io {
 
-/// Writes summary.json (DESIGN.md section 2) for a finished run of `config`: version, inputs,
-/// N, final packing fraction, radius scales, iterations, `wall_seconds`, status and box edges.
+/// Writes summary.json (DESIGN.md section 2) for a finished run of `config`: version, inputs
+/// (container shape, keys and volume; size distribution; algorithm parameters and target), N,
+/// final packing fraction, radius scales, iterations, `wall_seconds`, status, target, diameter
+/// scale with the requested and realised largest diameters, and box edges.
 /// Numbers have 17 significant digits; a non-finite number throws std::domain_error.
 void write_summary_json(std::ostream& out, const PackConfig& config,
                         const packing::Packing& packing, double wall_seconds);

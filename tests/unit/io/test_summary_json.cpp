@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "temp_dir.h"
 
@@ -17,6 +19,7 @@ namespace pebblepack::io {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const char* const PYTHON = "/usr/bin/python3";
 
@@ -155,6 +158,190 @@ assert s['kind'] == 'file' and s['file'].endswith('d \u03b1.txt'), s['file']
 assert s['min_diameter'] == 1.01 and s['max_diameter'] == 2.0
 assert 'diameters' not in s
 )"));
+}
+
+TEST(SummaryJson, PeriodicBoxHasNoTargetAndUnitDiameterScale) {
+  const std::string text = summary_text(binary_config(), fake_packing());
+  EXPECT_THAT(text, Not(HasSubstr("target_packing_fraction")));
+  EXPECT_THAT(text, Not(HasSubstr("requested_packing_fraction")));
+  EXPECT_THAT(text, HasSubstr("\"diameter_scale\": 1,"));
+  EXPECT_THAT(text, HasSubstr("\"requested_max_diameter\": 0.0030000000000000001,"));
+  EXPECT_THAT(text, HasSubstr("\"realised_max_diameter\": 0.002,"));
+}
+
+PackConfig cylinder_config() {
+  return parse_pack_config(R"([container]
+shape = "cylinder"
+radius = 0.02
+height = 0.04
+periodic = ["z"]
+[particles]
+diameter = 2e-3
+packing_fraction = 0.55
+[jodrey_tory]
+target_packing_fraction = 0.55
+)",
+                           "c.toml");
+}
+
+packing::Packing cylinder_packing(const PackConfig& c) {
+  packing::Packing p = fake_packing();
+  const std::size_t n = c.diameters.size();
+  p.centres.assign(n, {0.0, 0.0, 0.02});
+  p.radii.assign(n, 1.0005e-3);
+  p.box_edges = {0.04, 0.04, 0.04};
+  p.container_volume = c.container.container->volume();
+  p.diameter_scale = 1.0005;
+  p.target_packing_fraction = 0.55;
+  p.status = packing::PackingStatus::target_reached;
+  p.packing_fraction = 0.55;
+  return p;
+}
+
+TEST(SummaryJson, CylinderInTargetModeIsValidJson) {
+  if (!std::filesystem::exists(PYTHON)) GTEST_SKIP() << PYTHON << " not installed";
+  test::TempDir dir;
+  const PackConfig c = cylinder_config();
+  const auto file = dir / "summary.json";
+  write_summary_json(file, c, cylinder_packing(c), 2.0);
+  EXPECT_TRUE(python_check(file, R"(
+import math
+i = d['inputs']
+k = i['container']
+assert set(k) == {'shape', 'radius', 'height', 'periodic', 'volume'}, k
+assert k['shape'] == 'cylinder' and k['radius'] == 0.02 and k['height'] == 0.04
+assert k['periodic'] == ['z']
+assert abs(k['volume'] - math.pi * 0.02**2 * 0.04) < 1e-18
+assert i['target_packing_fraction'] == 0.55
+s = i['size_distribution']
+assert s['requested_packing_fraction'] == 0.55 and s['kind'] == 'mono'
+assert s['count'] == d['N'] == int(0.55 * k['volume'] / (math.pi * 2e-3**3 / 6)), s['count']
+assert d['status'] == 'target reached' and d['target_packing_fraction'] == 0.55
+assert d['diameter_scale'] == 1.0005 and d['requested_max_diameter'] == 2e-3
+assert d['realised_max_diameter'] == 2.001e-3
+)"));
+}
+
+TEST(SummaryJson, StatusNames) {
+  const PackConfig c = cylinder_config();
+  packing::Packing p = cylinder_packing(c);
+  p.status = packing::PackingStatus::not_reached;
+  EXPECT_THAT(summary_text(c, p), HasSubstr("\"status\": \"not reached\","));
+  p.status = packing::PackingStatus::converged;
+  EXPECT_THAT(summary_text(c, p), HasSubstr("\"status\": \"converged\","));
+}
+
+TEST(SummaryJson, EchoesEveryContainerShape) {
+  if (!std::filesystem::exists(PYTHON)) GTEST_SKIP() << PYTHON << " not installed";
+  test::TempDir dir;
+  const std::string particles = "[particles]\ncount = 10\ndiameter = 1e-3\n";
+  dir.write("cube.stl", R"(solid c
+facet normal 0 0 -1
+outer loop
+vertex 0 0 0
+vertex 0 1 0
+vertex 1 1 0
+endloop
+endfacet
+facet normal 0 0 -1
+outer loop
+vertex 0 0 0
+vertex 1 1 0
+vertex 1 0 0
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex 0 0 1
+vertex 1 0 1
+vertex 1 1 1
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex 0 0 1
+vertex 1 1 1
+vertex 0 1 1
+endloop
+endfacet
+facet normal 0 -1 0
+outer loop
+vertex 0 0 0
+vertex 1 0 0
+vertex 1 0 1
+endloop
+endfacet
+facet normal 0 -1 0
+outer loop
+vertex 0 0 0
+vertex 1 0 1
+vertex 0 0 1
+endloop
+endfacet
+facet normal 0 1 0
+outer loop
+vertex 1 1 0
+vertex 0 1 0
+vertex 0 1 1
+endloop
+endfacet
+facet normal 0 1 0
+outer loop
+vertex 1 1 0
+vertex 0 1 1
+vertex 1 1 1
+endloop
+endfacet
+facet normal 1 0 0
+outer loop
+vertex 1 0 0
+vertex 1 1 0
+vertex 1 1 1
+endloop
+endfacet
+facet normal 1 0 0
+outer loop
+vertex 1 0 0
+vertex 1 1 1
+vertex 1 0 1
+endloop
+endfacet
+facet normal -1 0 0
+outer loop
+vertex 0 0 0
+vertex 0 0 1
+vertex 0 1 1
+endloop
+endfacet
+facet normal -1 0 0
+outer loop
+vertex 0 0 0
+vertex 0 1 1
+vertex 0 1 0
+endloop
+endfacet
+endsolid c
+)");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"shape = \"box\"\nsize = [1, 2, 3]\nperiodic = [\"y\", \"x\"]\n",
+       "assert k == {'shape': 'box', 'size': [1, 2, 3], 'periodic': ['x', 'y'], 'volume': 6}, k"},
+      {"shape = \"annulus\"\ninner_radius = 1\nouter_radius = 2\nheight = 3\n",
+       "assert k['inner_radius'] == 1 and k['outer_radius'] == 2 and k['height'] == 3\n"
+       "assert k['periodic'] == [] and abs(k['volume'] - 9 * math.pi) < 1e-12, k"},
+      {"shape = \"sphere\"\nradius = 2\n",
+       "assert set(k) == {'shape', 'radius', 'volume'} and k['radius'] == 2\n"
+       "assert abs(k['volume'] - 32 * math.pi / 3) < 1e-12, k"},
+      {"shape = \"mesh\"\nfile = \"cube.stl\"\nscale = 0.5\n",
+       "assert k['file'].endswith('cube.stl') and k['scale'] == 0.5 and k['faces'] == 12\n"
+       "assert abs(k['volume'] - 0.125) < 1e-12, k"},
+  };
+  for (const auto& [keys, check] : cases) {
+    const auto config = dir.write("c.toml", "[container]\n" + keys + particles);
+    const PackConfig c = read_pack_config(config);
+    const auto file = dir / "summary.json";
+    write_summary_json(file, c, fake_packing(), 1.0);
+    EXPECT_TRUE(python_check(file, "import math\nk = d['inputs']['container']\n" + check)) << keys;
+  }
 }
 
 }  // namespace

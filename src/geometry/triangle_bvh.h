@@ -1,0 +1,110 @@
+#pragma once
+
+// Bounding-volume hierarchy over the faces of a closed triangle mesh, answering nearest-point
+// queries, with the angle-weighted pseudonormals that give the side of the surface a point is on
+// (private to src/geometry).
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "pebblepack/core/vec3.h"
+
+namespace pebblepack::geometry {
+
+/// Which part of a triangle abc holds the point nearest to a query point.
+enum class TriangleFeature : std::uint8_t {
+  face,
+  vertex_a,
+  vertex_b,
+  vertex_c,
+  edge_ab,
+  edge_bc,
+  edge_ca
+};
+
+/// The point of triangle abc nearest to a query point and the feature it lies on.
+struct TrianglePoint {
+  core::Vec3 point;
+  TriangleFeature feature = TriangleFeature::face;
+};
+
+/// Exact nearest point of triangle abc to `p` by Voronoi regions of its features (Ericson,
+/// Real-Time Collision Detection, section 5.1.5).
+TrianglePoint closest_point_on_triangle(const core::Vec3& p, const core::Vec3& a,
+                                        const core::Vec3& b, const core::Vec3& c);
+
+/// Cross product.
+constexpr core::Vec3 cross(const core::Vec3& a, const core::Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/// Median-split AABB tree over the triangles of a closed, consistently outward-oriented mesh,
+/// stored as a flat node array (the two children of a node are adjacent).
+class TriangleBvh {
+ public:
+  /// A nearest-triangle answer.
+  struct Hit {
+    double distance2 = std::numeric_limits<double>::infinity();  ///< squared distance
+    std::uint32_t triangle = 0;  ///< triangle in the tree's own order
+    TriangleFeature feature = TriangleFeature::face;
+    core::Vec3 point;  ///< the nearest point of the surface
+  };
+
+  /// Builds the tree over `faces` (indices into `vertices`), which must form a validated closed,
+  /// consistently oriented mesh: the pseudonormals need each edge's two faces.
+  TriangleBvh(const std::vector<core::Vec3>& vertices,
+              const std::vector<std::array<std::uint32_t, 3>>& faces);
+
+  /// The nearest triangle to `p` if it is closer than sqrt(max_distance2) (into `hit`), else false
+  /// with `hit` untouched. Subtrees whose boxes are farther than the best so far are skipped, so a
+  /// small bound ("is any triangle within r?") stops early. Skipping keeps a slack far above
+  /// rounding, and the traversal order depends on the point alone: the answer, ties included, is
+  /// bit for bit the one an unbounded query gives whenever that one is within the bound.
+  bool closest(const core::Vec3& p, double max_distance2, Hit& hit) const;
+
+  /// Unit outward angle-weighted pseudonormal at the feature of `hit` (Baerentzen & Aanaes, IEEE
+  /// TVCG 11(3), 2005): the face normal inside a face, the mean of the two face normals on an
+  /// edge, the incident face normals weighted by their angles at a vertex. The sign of
+  /// dot(p - hit.point, pseudonormal) tells outside (> 0) from inside for any query point p.
+  const core::Vec3& outward_pseudonormal(const Hit& hit) const;
+
+  /// Number of triangles.
+  std::size_t size() const { return triangles_.size(); }
+
+ private:
+  struct Node {
+    core::Vec3 lower;
+    core::Vec3 upper;
+    std::uint32_t first = 0;  ///< leaf: first triangle; inner node: left child (right = first + 1)
+    std::uint32_t count = 0;  ///< leaf: number of triangles; 0 for an inner node
+  };
+  struct Triangle {
+    core::Vec3 a;
+    core::Vec3 b;
+    core::Vec3 c;
+    core::Vec3 normal;  ///< unit: the distance to the plane bounds the distance to the face
+  };
+  /// Face, vertex (a, b, c) and edge (ab, bc, ca) pseudonormals, in TriangleFeature order.
+  using Pseudonormals = std::array<core::Vec3, 7>;
+
+  static constexpr std::uint32_t LEAF_SIZE = 4;
+  /// Bound on the depth (median splits give about log2 of the triangle count) and so on the
+  /// traversal stack.
+  static constexpr int MAX_DEPTH = 60;
+
+  /// Fills node `node` over order[begin, end) (face numbers), splitting at the median centroid
+  /// along the longest axis of the centroids' extent.
+  void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end,
+             std::vector<std::uint32_t>& order, const std::vector<Triangle>& by_face,
+             const std::vector<core::Vec3>& centroids, int depth);
+
+  /// Pruning slack: 1e-12 of the mesh's diagonal plus its largest coordinate magnitude.
+  double slack_ = 0.0;
+  std::vector<Node> nodes_;
+  std::vector<Triangle> triangles_;          ///< in leaf order
+  std::vector<Pseudonormals> pseudonormals_;  ///< in leaf order
+};
+
+}  // namespace pebblepack::geometry

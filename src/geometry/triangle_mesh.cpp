@@ -1,0 +1,509 @@
+#include "pebblepack/geometry/triangle_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "triangle_bvh.h"
+
+namespace pebblepack::geometry {
+
+using core::Vec3;
+
+namespace {
+
+constexpr double INFINITE = std::numeric_limits<double>::infinity();
+/// A face whose area is below this fraction of the bounding-box diagonal squared is degenerate:
+/// its normal would be rounding noise.
+constexpr double MINIMUM_RELATIVE_AREA = 1e-14;
+/// A mesh enclosing less than this fraction of the bounding-box diagonal cubed is rejected.
+constexpr double MINIMUM_RELATIVE_VOLUME = 1e-12;
+/// Length tolerance relative to the mesh size: far above the rounding of a distance evaluation
+/// (some 1e-16 relative), far below any length that matters to a packing.
+constexpr double RELATIVE_TOLERANCE = 1e-12;
+/// Cells of the clearance grid along the longest axis of the bounding box.
+constexpr double GRID_CELLS_LONGEST_AXIS = 32.0;
+/// Pushes along the nearest wall's normal before push_inside falls back to bisection.
+constexpr int MAX_PUSHES = 64;
+/// Best grid cells that seed the inradius search.
+constexpr std::size_t INRADIUS_SEEDS = 4;
+/// Pattern-search iterations per seed (each evaluates 26 neighbours).
+constexpr int INRADIUS_MAX_ITERATIONS = 400;
+/// Pattern search stops once its step is below this fraction of the diagonal.
+constexpr double INRADIUS_RELATIVE_STEP = 1e-9;
+/// Draws before sample_interior gives up on a region too small to hit (clearance within a hair
+/// of the inradius) and returns the deepest point found.
+constexpr int MAX_SAMPLE_ATTEMPTS = 1 << 16;
+
+/// Signed distance of `point` (positive inside) from the surface, given the nearest triangle
+/// `hit`. The inward normal is the direction from the nearest surface point to `point` inside,
+/// its opposite outside, and the inward pseudonormal where the point is within `tolerance` of the
+/// surface and that direction is noise.
+double signed_distance_of_hit(const TriangleBvh& bvh, const Vec3& point,
+                              const TriangleBvh::Hit& hit, double tolerance, Vec3* inward_normal) {
+  const double distance = std::sqrt(hit.distance2);
+  const Vec3& outward = bvh.outward_pseudonormal(hit);
+  const Vec3 offset = point - hit.point;
+  const bool outside = dot(offset, outward) > 0.0;
+  if (inward_normal != nullptr) {
+    if (distance > tolerance) {
+      *inward_normal = offset * ((outside ? -1.0 : 1.0) / distance);
+    } else {
+      *inward_normal = outward * -1.0;
+    }
+  }
+  return outside ? -distance : distance;
+}
+
+/// The nearest triangle to `point`, searching first within sqrt(bound2) (which should hold it;
+/// else the search is repeated without bound); false only for a NaN point.
+bool nearest_triangle(const TriangleBvh& bvh, const Vec3& point, double bound2,
+                      TriangleBvh::Hit& hit) {
+  return bvh.closest(point, bound2, hit) || bvh.closest(point, INFINITE, hit);
+}
+
+/// Signed distance through `bvh` (see signed_distance_of_hit); NaN for a NaN point.
+double evaluate_signed_distance(const TriangleBvh& bvh, const Vec3& point, double bound2,
+                                double tolerance, Vec3* inward_normal) {
+  TriangleBvh::Hit hit;
+  if (!nearest_triangle(bvh, point, bound2, hit)) {
+    if (inward_normal != nullptr) *inward_normal = {0.0, 0.0, 0.0};
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return signed_distance_of_hit(bvh, point, hit, tolerance, inward_normal);
+}
+
+}  // namespace
+
+TriangleMesh::TriangleMesh(std::vector<Vec3> vertices, std::vector<Face> faces)
+    : vertices_(std::move(vertices)), faces_(std::move(faces)) {
+  validate_and_orient();
+  bvh_ = std::make_unique<TriangleBvh>(vertices_, faces_);
+  build_clearance_grid();
+  find_inradius();
+}
+
+TriangleMesh::~TriangleMesh() = default;
+
+TriangleMesh::TriangleMesh(const TriangleMesh& other)
+    : vertices_(other.vertices_),
+      faces_(other.faces_),
+      bvh_(other.bvh_ ? std::make_unique<TriangleBvh>(*other.bvh_) : nullptr),
+      bounding_box_(other.bounding_box_),
+      volume_(other.volume_),
+      tolerance_(other.tolerance_),
+      inradius_(other.inradius_),
+      deepest_point_(other.deepest_point_),
+      grid_(other.grid_) {}
+
+TriangleMesh& TriangleMesh::operator=(const TriangleMesh& other) {
+  if (this != &other) {
+    TriangleMesh copy(other);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+TriangleMesh::TriangleMesh(TriangleMesh&&) noexcept = default;
+TriangleMesh& TriangleMesh::operator=(TriangleMesh&&) noexcept = default;
+
+void TriangleMesh::validate_and_orient() {
+  if (faces_.size() < 4) {
+    throw std::invalid_argument(
+        fmt::format("TriangleMesh: a closed mesh needs at least 4 faces (got {})", faces_.size()));
+  }
+  if (vertices_.size() > std::numeric_limits<std::uint32_t>::max() ||
+      faces_.size() > std::numeric_limits<std::uint32_t>::max() / 3) {
+    throw std::invalid_argument(fmt::format("TriangleMesh: too large ({} vertices, {} faces)",
+                                            vertices_.size(), faces_.size()));
+  }
+  for (std::size_t i = 0; i < vertices_.size(); ++i) {
+    const Vec3& v = vertices_[i];
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+      throw std::invalid_argument(fmt::format(
+          "TriangleMesh: vertex {} has a non-finite coordinate ({}, {}, {})", i, v.x, v.y, v.z));
+    }
+  }
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const Face& face = faces_[f];
+    for (const std::uint32_t index : face) {
+      if (index >= vertices_.size()) {
+        throw std::invalid_argument(
+            fmt::format("TriangleMesh: face {} has vertex index {} out of range ({} vertices)", f,
+                        index, vertices_.size()));
+      }
+    }
+    if (face[0] == face[1] || face[1] == face[2] || face[2] == face[0]) {
+      throw std::invalid_argument(
+          fmt::format("TriangleMesh: degenerate face {} (vertex indices {}, {}, {}: one repeated)",
+                      f, face[0], face[1], face[2]));
+    }
+  }
+
+  // The region lies within the hull of the vertices its faces use.
+  Vec3 lower = vertices_[faces_[0][0]];
+  Vec3 upper = lower;
+  for (const Face& face : faces_) {
+    for (const std::uint32_t index : face) {
+      const Vec3& v = vertices_[index];
+      for (int axis = 0; axis < 3; ++axis) {
+        lower[axis] = std::min(lower[axis], v[axis]);
+        upper[axis] = std::max(upper[axis], v[axis]);
+      }
+    }
+  }
+  bounding_box_ = {lower, upper};
+  const double diagonal = norm(upper - lower);
+  double largest_coordinate = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    largest_coordinate = std::max({largest_coordinate, std::abs(lower[axis]), std::abs(upper[axis])});
+  }
+  tolerance_ = RELATIVE_TOLERANCE * (diagonal + largest_coordinate);
+
+  const double minimum_area = MINIMUM_RELATIVE_AREA * diagonal * diagonal;
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const Face& face = faces_[f];
+    const Vec3& a = vertices_[face[0]];
+    const double area = 0.5 * norm(cross(vertices_[face[1]] - a, vertices_[face[2]] - a));
+    if (!(area > minimum_area)) {
+      throw std::invalid_argument(fmt::format(
+          "TriangleMesh: degenerate face {} (vertices {}, {}, {}: area {:g}, below {:g} of the "
+          "bounding-box diagonal squared)",
+          f, face[0], face[1], face[2], area, MINIMUM_RELATIVE_AREA));
+    }
+  }
+
+  // Every undirected edge must be used by exactly two faces, once in each direction.
+  struct EdgeUse {
+    std::uint64_t edge;  // (smaller index << 32) | larger index
+    std::uint32_t face;
+    bool ascending;  // traversed from the smaller index to the larger
+  };
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * faces_.size());
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t u = faces_[f][e];
+      const std::uint32_t v = faces_[f][(e + 1) % 3];
+      const std::uint32_t low = std::min(u, v);
+      const std::uint32_t high = std::max(u, v);
+      uses.push_back({(std::uint64_t{low} << 32) | high, static_cast<std::uint32_t>(f), u < v});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& p, const EdgeUse& q) {
+    return p.edge < q.edge || (p.edge == q.edge && p.face < q.face);
+  });
+  const auto low_of = [](std::uint64_t edge) { return static_cast<std::uint32_t>(edge >> 32); };
+  const auto high_of = [](std::uint64_t edge) { return static_cast<std::uint32_t>(edge); };
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i + 1;
+    while (j < uses.size() && uses[j].edge == uses[i].edge) ++j;
+    if (j - i != 2) {
+      throw std::invalid_argument(fmt::format("TriangleMesh: {} (edge {}-{} has {} adjacent {})",
+                                              j - i < 2 ? "not closed" : "not manifold",
+                                              low_of(uses[i].edge), high_of(uses[i].edge), j - i,
+                                              j - i == 1 ? "face" : "faces"));
+    }
+    i = j;
+  }
+  for (std::size_t i = 0; i < uses.size(); i += 2) {
+    if (uses[i].ascending == uses[i + 1].ascending) {
+      const std::uint32_t low = low_of(uses[i].edge);
+      const std::uint32_t high = high_of(uses[i].edge);
+      throw std::invalid_argument(fmt::format(
+          "TriangleMesh: not consistently oriented (faces {} and {} both traverse edge {}->{})",
+          uses[i].face, uses[i + 1].face, uses[i].ascending ? low : high,
+          uses[i].ascending ? high : low));
+    }
+  }
+
+  // Divergence theorem: the volume is the sum of the signed tetrahedra spanned by each face and
+  // a reference point (the box centre, for accuracy).
+  const Vec3 origin = (lower + upper) * 0.5;
+  double six_volume = 0.0;
+  for (const Face& face : faces_) {
+    six_volume += dot(vertices_[face[0]] - origin,
+                      cross(vertices_[face[1]] - origin, vertices_[face[2]] - origin));
+  }
+  double volume = six_volume / 6.0;
+  if (!(std::abs(volume) > MINIMUM_RELATIVE_VOLUME * diagonal * diagonal * diagonal)) {
+    throw std::invalid_argument(
+        fmt::format("TriangleMesh: encloses no volume (signed volume {:g})", volume));
+  }
+  if (volume < 0.0) {
+    // Every face points inwards: turn them all.
+    for (Face& face : faces_) std::swap(face[1], face[2]);
+    volume = -volume;
+  }
+  volume_ = volume;
+}
+
+void TriangleMesh::build_clearance_grid() {
+  const Vec3 extent = bounding_box_.extent();
+  const double longest = std::max({extent.x, extent.y, extent.z});
+  grid_.origin = bounding_box_.lower;
+  grid_.cell_size = longest / GRID_CELLS_LONGEST_AXIS;
+  grid_.inverse_cell_size = 1.0 / grid_.cell_size;
+  grid_.half_diagonal = 0.5 * std::sqrt(3.0) * grid_.cell_size;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double cells = std::ceil(extent[axis] * grid_.inverse_cell_size);
+    grid_.cells[static_cast<std::size_t>(axis)] =
+        static_cast<std::uint32_t>(std::clamp(cells, 1.0, GRID_CELLS_LONGEST_AXIS + 1.0));
+  }
+  const std::size_t count =
+      std::size_t{grid_.cells[0]} * std::size_t{grid_.cells[1]} * std::size_t{grid_.cells[2]};
+  grid_.centre_distance.resize(count);
+  for (std::uint32_t cell = 0; cell < count; ++cell) {
+    grid_.centre_distance[cell] =
+        evaluate_signed_distance(*bvh_, cell_centre(cell), INFINITE, tolerance_, nullptr);
+  }
+
+  // Upper bound on the signed distance of any point of a cell: the distance is 1-Lipschitz.
+  grid_.cells_by_upper_bound.resize(count);
+  for (std::uint32_t cell = 0; cell < count; ++cell) grid_.cells_by_upper_bound[cell] = cell;
+  std::sort(grid_.cells_by_upper_bound.begin(), grid_.cells_by_upper_bound.end(),
+            [&](std::uint32_t i, std::uint32_t j) {
+              const double di = grid_.centre_distance[i];
+              const double dj = grid_.centre_distance[j];
+              return di > dj || (di == dj && i < j);
+            });
+  grid_.upper_bounds.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    grid_.upper_bounds[k] =
+        grid_.centre_distance[grid_.cells_by_upper_bound[k]] + grid_.half_diagonal + tolerance_;
+  }
+}
+
+void TriangleMesh::find_inradius() {
+  const double diagonal = norm(bounding_box_.extent());
+  const double minimum_step = INRADIUS_RELATIVE_STEP * diagonal;
+  // Compass search over the 26 neighbours of a cubic stencil, halving the step when none
+  // improves: the signed distance has ridges (the medial axis) where axis moves alone stall.
+  const auto climb = [&](Vec3 x) {
+    double f = signed_distance(x, nullptr);
+    double step = 0.5 * grid_.cell_size;
+    for (int iteration = 0; iteration < INRADIUS_MAX_ITERATIONS && step > minimum_step;
+         ++iteration) {
+      Vec3 best_x = x;
+      double best_f = f;
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (dx == 0 && dy == 0 && dz == 0) continue;
+            const Vec3 y = x + Vec3{dx * step, dy * step, dz * step};
+            const double fy = signed_distance(y, nullptr);
+            if (fy > best_f) {
+              best_f = fy;
+              best_x = y;
+            }
+          }
+        }
+      }
+      if (best_f > f) {
+        x = best_x;
+        f = best_f;
+      } else {
+        step *= 0.5;
+      }
+    }
+    return std::make_pair(x, f);
+  };
+
+  double best = -INFINITE;
+  const std::size_t seeds = std::min(INRADIUS_SEEDS, grid_.cells_by_upper_bound.size());
+  for (std::size_t k = 0; k < seeds; ++k) {
+    const auto [x, f] = climb(cell_centre(grid_.cells_by_upper_bound[k]));
+    if (f > best) {
+      best = f;
+      deepest_point_ = x;
+    }
+  }
+  if (!(best > 0.0)) {
+    // A region thinner than the grid cells: start just inside the largest face.
+    std::size_t largest = 0;
+    double largest_area = 0.0;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const Vec3& a = vertices_[faces_[f][0]];
+      const double area = norm(cross(vertices_[faces_[f][1]] - a, vertices_[faces_[f][2]] - a));
+      if (area > largest_area) {
+        largest_area = area;
+        largest = f;
+      }
+    }
+    const Vec3& a = vertices_[faces_[largest][0]];
+    const Vec3& b = vertices_[faces_[largest][1]];
+    const Vec3& c = vertices_[faces_[largest][2]];
+    const Vec3 outward = cross(b - a, c - a) * (1.0 / largest_area);
+    const Vec3 start = (a + b + c) * (1.0 / 3.0) - outward * (1e-6 * std::sqrt(largest_area));
+    const auto [x, f] = climb(start);
+    if (f > best) {
+      best = f;
+      deepest_point_ = x;
+    }
+  }
+  // deepest_point_ is a point of the region at distance `best` from the wall: the largest
+  // inscribed sphere is at least that large. The tolerance keeps the promise through rounding.
+  inradius_ = std::max(0.0, best - tolerance_);
+}
+
+bool TriangleMesh::locate_cell(const Vec3& point, std::uint32_t& cell) const {
+  std::array<std::uint32_t, 3> index{};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto a = static_cast<std::size_t>(axis);
+    const double t = (point[axis] - grid_.origin[axis]) * grid_.inverse_cell_size;
+    if (!(t >= 0.0 && t < static_cast<double>(grid_.cells[a]))) return false;
+    index[a] = static_cast<std::uint32_t>(t);
+  }
+  cell = index[0] + grid_.cells[0] * (index[1] + grid_.cells[1] * index[2]);
+  return true;
+}
+
+Vec3 TriangleMesh::cell_centre(std::uint32_t cell) const {
+  const std::uint32_t i = cell % grid_.cells[0];
+  const std::uint32_t j = (cell / grid_.cells[0]) % grid_.cells[1];
+  const std::uint32_t k = cell / grid_.cells[0] / grid_.cells[1];
+  return {grid_.origin.x + (i + 0.5) * grid_.cell_size,
+          grid_.origin.y + (j + 0.5) * grid_.cell_size,
+          grid_.origin.z + (k + 0.5) * grid_.cell_size};
+}
+
+double TriangleMesh::volume() const { return volume_; }
+
+core::Aabb TriangleMesh::bounding_box() const { return bounding_box_; }
+
+double TriangleMesh::inradius() const { return inradius_; }
+
+double TriangleMesh::signed_distance(const Vec3& point, Vec3* inward_normal) const {
+  // The nearest triangle is no farther than the cell centre's wall plus the way to the centre:
+  // a bound that lets the search skip far subtrees from the start.
+  double bound2 = INFINITE;
+  std::uint32_t cell = 0;
+  if (locate_cell(point, cell)) {
+    const double bound = std::abs(grid_.centre_distance[cell]) +
+                         norm(point - cell_centre(cell)) + 2.0 * tolerance_;
+    bound2 = bound * bound;
+  }
+  return evaluate_signed_distance(*bvh_, point, bound2, tolerance_, inward_normal);
+}
+
+Vec3 TriangleMesh::push_inside(const Vec3& centre, double radius) const {
+  // Fast path 1: the grid cell proves the sphere clear of the surface, by its half diagonal or
+  // else by the way from the cell centre.
+  std::uint32_t cell = 0;
+  const bool in_grid = locate_cell(centre, cell);
+  double to_cell_centre = INFINITE;
+  if (in_grid) {
+    const double centre_distance = grid_.centre_distance[cell] - tolerance_;
+    if (centre_distance - grid_.half_diagonal >= radius) return centre;
+    if (centre_distance - radius > 0.0) {
+      to_cell_centre = norm(centre - cell_centre(cell));
+      if (centre_distance - to_cell_centre >= radius) return centre;
+    }
+  }
+
+  // Fast path 2: no triangle within the radius, and the point is inside. The open balls of
+  // radius `radius` about the point and of the centre's distance about the cell centre are both
+  // free of the surface; where they overlap, the point is on the cell centre's side. (The bounded
+  // query reports the same nearest triangle as an unbounded one when there is one within the
+  // radius, so this agrees bit for bit with signed_distance.)
+  TriangleBvh::Hit hit;
+  if (!bvh_->closest(centre, radius * radius, hit)) {
+    if (in_grid) {
+      const double centre_distance = grid_.centre_distance[cell];
+      if (to_cell_centre == INFINITE) to_cell_centre = norm(centre - cell_centre(cell));
+      if (centre_distance > tolerance_ &&
+          to_cell_centre + tolerance_ < radius + centre_distance) {
+        return centre;
+      }
+    }
+    if (!nearest_triangle(*bvh_, centre, INFINITE, hit)) return centre;  // NaN centre
+  }
+  Vec3 normal;
+  double distance = signed_distance_of_hit(*bvh_, centre, hit, tolerance_, &normal);
+  if (distance >= radius) return centre;
+
+  // Shift along the inward normal of the nearest wall until clear; corners of the region need
+  // one push per wall. Each push goes a little beyond the target so that rounding cannot leave
+  // the sphere a hair short of it. The last nearest point bounds the next search.
+  const double overshoot = RELATIVE_TOLERANCE * radius + tolerance_;
+  Vec3 point = centre;
+  for (int push = 0; push < MAX_PUSHES; ++push) {
+    point += (radius - distance + overshoot) * normal;
+    const double bound = norm(point - hit.point) + 2.0 * tolerance_;
+    if (!nearest_triangle(*bvh_, point, bound * bound, hit)) return centre;
+    distance = signed_distance_of_hit(*bvh_, point, hit, tolerance_, &normal);
+    if (distance >= radius) return point;
+  }
+  return fall_back_towards_deepest_point(point, radius);
+}
+
+Vec3 TriangleMesh::fall_back_towards_deepest_point(Vec3 point, double radius) const {
+  // Pushes that did not converge (a sharp wedge, where they zig-zag towards its apex): bisect
+  // the segment to the deepest point for a point clear of the walls.
+  Vec3 clear = deepest_point_;
+  if (!(signed_distance(clear, nullptr) >= radius)) return clear;  // radius > inradius()
+  for (int step = 0; step < 64; ++step) {
+    const Vec3 middle = point + (clear - point) * 0.5;
+    if (signed_distance(middle, nullptr) >= radius) {
+      clear = middle;
+    } else {
+      point = middle;
+    }
+  }
+  return clear;
+}
+
+Vec3 TriangleMesh::sample_interior(core::RandomEngine& engine, double clearance) const {
+  if (!(clearance >= 0.0 && clearance <= inradius_)) {
+    throw std::invalid_argument(
+        fmt::format("TriangleMesh: clearance must be between 0 and the inradius {} (got {})",
+                    inradius_, clearance));
+  }
+  // Rejection sampling over the grid cells that can hold points this far from the wall (a
+  // prefix of the cells sorted by their upper bound): uniform over their union, accepting points
+  // at least `clearance` inside, hence uniform over those points.
+  const auto candidates = static_cast<std::size_t>(
+      std::partition_point(grid_.upper_bounds.begin(), grid_.upper_bounds.end(),
+                           [&](double bound) { return bound >= clearance; }) -
+      grid_.upper_bounds.begin());
+  if (candidates == 0) return deepest_point_;
+  const double lower_bound_margin = grid_.half_diagonal + tolerance_;
+  for (int attempt = 0; attempt < MAX_SAMPLE_ATTEMPTS; ++attempt) {
+    const auto pick = std::min(
+        candidates - 1,
+        static_cast<std::size_t>(core::uniform01(engine) * static_cast<double>(candidates)));
+    const std::uint32_t cell = grid_.cells_by_upper_bound[pick];
+    const std::uint32_t i = cell % grid_.cells[0];
+    const std::uint32_t j = (cell / grid_.cells[0]) % grid_.cells[1];
+    const std::uint32_t k = cell / grid_.cells[0] / grid_.cells[1];
+    const double x = grid_.origin.x + (i + core::uniform01(engine)) * grid_.cell_size;
+    const double y = grid_.origin.y + (j + core::uniform01(engine)) * grid_.cell_size;
+    const double z = grid_.origin.z + (k + core::uniform01(engine)) * grid_.cell_size;
+    const Vec3 point{x, y, z};
+    if (grid_.centre_distance[cell] - lower_bound_margin >= clearance) return point;
+    if (signed_distance(point, nullptr) >= clearance) return point;
+  }
+  return deepest_point_;
+}
+
+std::unique_ptr<Container> TriangleMesh::scaled(double factor) const {
+  if (!(factor > 0.0) || !std::isfinite(factor)) {
+    throw std::invalid_argument(
+        fmt::format("TriangleMesh: scale factor must be a finite number > 0 (got {})", factor));
+  }
+  std::vector<Vec3> vertices = vertices_;
+  for (Vec3& v : vertices) v *= factor;
+  return std::make_unique<TriangleMesh>(std::move(vertices), faces_);
+}
+
+std::unique_ptr<Container> TriangleMesh::clone() const {
+  return std::make_unique<TriangleMesh>(*this);
+}
+
+}  // namespace pebblepack::geometry
