@@ -716,4 +716,40 @@ TEST_P(CliBadInput, ExitsWithCodeTwoAndOneErrorLineAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput, ::testing::ValuesIn(bad_inputs()),
                          [](const auto& info) { return info.param.name; });
 
+/// One bundled example and the status its summary must report.
+struct Example {
+  std::string name;  ///< examples/<name>.toml
+  std::string status;
+};
+
+void PrintTo(const Example& example, std::ostream* os) { *os << example.name; }
+
+class CliExample : public ::testing::TestWithParam<Example> {};
+
+// Every bundled example runs as shipped (exit 0) and ends as its comments promise; the engine
+// verifies each packing (no overlap, inside the container) before it is written.
+TEST_P(CliExample, PacksAsShipped) {
+  Sandbox box;
+  const fs::path config =
+      fs::path(PEBBLEPACK_SOURCE_DIR) / "examples" / (GetParam().name + ".toml");
+  const RunResult r = box.run({"pack", config.string(), "-o", "out", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const std::string summary = read_text(box.work() / "out" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\n  \"status\": \"" + GetParam().status + "\""));
+  EXPECT_LE(summary_number(summary, "max_relative_overlap"), 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, CliExample,
+    ::testing::Values(Example{"xray_cylinder", "target reached"},
+                      Example{"annulus", "target reached"}, Example{"slab", "converged"},
+                      Example{"sphere", "target reached"},
+                      Example{"stl_cylinder", "target reached"},
+                      Example{"stl_l_prism", "target reached"},
+                      Example{"periodic_mono", "converged"},
+                      Example{"periodic_binary", "converged"},
+                      Example{"periodic_from_file", "converged"}),
+    [](const auto& info) { return info.param.name; });
+
 }  // namespace

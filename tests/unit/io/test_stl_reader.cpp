@@ -257,10 +257,10 @@ TEST(StlReader, GarbageAndTruncationsNeverCrash) {
     }
   };
   // Prefixes of an ASCII and of a binary file (a sample of lengths, for time).
-  for (std::size_t n = 0; n < ascii.size(); n += 13) try_read(ascii.substr(0, n));
-  for (std::size_t n = 0; n < binary.size(); n += 7) try_read(binary.substr(0, n));
+  for (std::size_t n = 0; n < ascii.size(); n += 5) try_read(ascii.substr(0, n));
+  for (std::size_t n = 0; n < binary.size(); n += 3) try_read(binary.substr(0, n));
   // Random bytes, some behind an ASCII keyword, some with a truthful binary count.
-  for (int i = 0; i < 120; ++i) {
+  for (int i = 0; i < 300; ++i) {
     const auto length = static_cast<std::size_t>(core::uniform_index(engine, 1000));
     std::string bytes(length, '\0');
     for (char& c : bytes) c = static_cast<char>(core::uniform_index(engine, 256));
@@ -273,7 +273,7 @@ TEST(StlReader, GarbageAndTruncationsNeverCrash) {
     try_read(bytes);
   }
   // Corrupted single bytes of both files.
-  for (int i = 0; i < 120; ++i) {
+  for (int i = 0; i < 300; ++i) {
     std::string bytes = i % 2 == 0 ? ascii : binary;
     bytes[static_cast<std::size_t>(core::uniform_index(engine, bytes.size()))] =
         static_cast<char>(core::uniform_index(engine, 256));
