@@ -12,6 +12,8 @@ add_subdirectory(io)
 # iterations) only exists without NDEBUG: this executable compiles the library's sources so.
 add_executable(test_debug_self_check test_debug_self_check.cpp
   ${PROJECT_SOURCE_DIR}/src/geometry/periodic_box.cpp
+  ${PROJECT_SOURCE_DIR}/src/geometry/box.cpp
+  ${PROJECT_SOURCE_DIR}/src/geometry/cylinder.cpp
   ${PROJECT_SOURCE_DIR}/src/psd/size_distribution.cpp
   ${PROJECT_SOURCE_DIR}/src/grid/cell_grid.cpp
   ${PROJECT_SOURCE_DIR}/src/grid/verlet_lists.cpp

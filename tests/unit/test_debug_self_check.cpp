@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/psd/size_distribution.h"
@@ -31,6 +33,21 @@ TEST(DebugSelfCheck, EqualAndBinaryRunsPassTheSelfCheckAtEveryIteration) {
                       parameters);
     EXPECT_GT(binary.run().iterations, 0u);
   }
+}
+
+TEST(DebugSelfCheck, WalledContainersAndTargetModePassTheSelfCheck) {
+  // The wall step moves spheres outside the pair move; walled axes use their own fixed-point
+  // mapping and grid cells.
+  JodreyToryParameters parameters;
+  parameters.contraction_rate = 2e-2;
+  const pebblepack::geometry::Cylinder cylinder(4.0, 6.0);
+  JodreyTory in_cylinder(cylinder, pebblepack::psd::binary_diameters(250, 1.2, 0.6, 0.6),
+                         parameters);
+  EXPECT_GT(in_cylinder.run().iterations, 0u);
+  const pebblepack::geometry::Box slab({6.0, 6.0, 3.0}, {true, true, false});
+  parameters.target_packing_fraction = 0.5;
+  JodreyTory in_slab(slab, pebblepack::psd::equal_diameters(200, 0.8), parameters);
+  EXPECT_GT(in_slab.run().iterations, 0u);
 }
 
 TEST(DebugSelfCheck, AssertionsAreLive) {
