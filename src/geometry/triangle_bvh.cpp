@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace pebblepack::geometry {
@@ -63,6 +64,32 @@ Vec3 unit(const Vec3& v) {
 double angle_between(const Vec3& u, const Vec3& v) {
   return std::atan2(norm(cross(u, v)), dot(u, v));
 }
+
+/// An axis-aligned box grown point by point (empty until the first).
+struct Bounds {
+  static constexpr double EMPTY = std::numeric_limits<double>::infinity();
+  Vec3 lower{EMPTY, EMPTY, EMPTY};
+  Vec3 upper{-EMPTY, -EMPTY, -EMPTY};
+
+  void grow(const Vec3& p) {
+    for (int axis = 0; axis < 3; ++axis) {
+      lower[axis] = std::min(lower[axis], p[axis]);
+      upper[axis] = std::max(upper[axis], p[axis]);
+    }
+  }
+  void grow(const Bounds& other) {
+    for (int axis = 0; axis < 3; ++axis) {
+      lower[axis] = std::min(lower[axis], other.lower[axis]);
+      upper[axis] = std::max(upper[axis], other.upper[axis]);
+    }
+  }
+  /// Half the surface area (0 when empty or flat in two axes).
+  double half_area() const {
+    if (!(upper.x >= lower.x)) return 0.0;
+    const Vec3 e = upper - lower;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+  }
+};
 
 /// Squared distance from `p` to the box [lower, upper] (0 inside).
 inline double box_distance2(const Vec3& p, const Vec3& lower, const Vec3& upper) {
@@ -143,7 +170,8 @@ TriangleBvh::TriangleBvh(const std::vector<Vec3>& vertices,
   }
   double largest_coordinate = 0.0;
   for (int axis = 0; axis < 3; ++axis) {
-    largest_coordinate = std::max({largest_coordinate, std::abs(lower[axis]), std::abs(upper[axis])});
+    largest_coordinate =
+        std::max({largest_coordinate, std::abs(lower[axis]), std::abs(upper[axis])});
   }
   slack_ = 1e-12 * (norm(upper - lower) + largest_coordinate);
 
@@ -164,53 +192,104 @@ TriangleBvh::TriangleBvh(const std::vector<Vec3>& vertices,
 void TriangleBvh::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end,
                         std::vector<std::uint32_t>& order, const std::vector<Triangle>& by_face,
                         const std::vector<Vec3>& centroids, int depth) {
-  Vec3 lower = by_face[order[begin]].a;
-  Vec3 upper = lower;
-  Vec3 centroid_lower = centroids[order[begin]];
-  Vec3 centroid_upper = centroid_lower;
+  const auto triangle_bounds = [](const Triangle& t) {
+    Bounds b;
+    b.grow(t.a);
+    b.grow(t.b);
+    b.grow(t.c);
+    return b;
+  };
+  Bounds box;
+  Bounds centroid_box;
   for (std::uint32_t i = begin; i < end; ++i) {
-    const Triangle& t = by_face[order[i]];
-    const Vec3& centroid = centroids[order[i]];
-    for (int axis = 0; axis < 3; ++axis) {
-      lower[axis] = std::min({lower[axis], t.a[axis], t.b[axis], t.c[axis]});
-      upper[axis] = std::max({upper[axis], t.a[axis], t.b[axis], t.c[axis]});
-      centroid_lower[axis] = std::min(centroid_lower[axis], centroid[axis]);
-      centroid_upper[axis] = std::max(centroid_upper[axis], centroid[axis]);
-    }
+    box.grow(triangle_bounds(by_face[order[i]]));
+    centroid_box.grow(centroids[order[i]]);
   }
-  nodes_[node].lower = lower;
-  nodes_[node].upper = upper;
+  nodes_[node].lower = box.lower;
+  nodes_[node].upper = box.upper;
 
   const std::uint32_t count = end - begin;
   if (count <= LEAF_SIZE || depth >= MAX_DEPTH) {
     // Face order inside a leaf fixes which of two equidistant faces a query reports: make it
-    // independent of the standard library's nth_element.
+    // independent of the standard library's partitioning.
     std::sort(order.begin() + begin, order.begin() + end);
     nodes_[node].first = begin;
     nodes_[node].count = count;
     return;
   }
 
-  const Vec3 extent = centroid_upper - centroid_lower;
-  int axis = 0;
-  if (extent.y > extent[axis]) axis = 1;
-  if (extent.z > extent[axis]) axis = 2;
-  const std::uint32_t middle = begin + count / 2;
-  // A total order (ties by face number), so that both halves are determined uniquely.
-  std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
-                   [&](std::uint32_t i, std::uint32_t j) {
-                     const double ci = centroids[i][axis];
-                     const double cj = centroids[j][axis];
-                     return ci < cj || (ci == cj && i < j);
-                   });
+  // Binned surface-area heuristic: of the planes between SAH_BINS bins of the centroids along
+  // each axis, the one minimising area(left) * count(left) + area(right) * count(right). Long
+  // thin faces (a faceted cylinder's sides, the fans of its caps) then end up in subtrees apart
+  // from the faces they cross, which halves the nodes a query visits compared with a median
+  // split.
+  const Vec3 extent = centroid_box.upper - centroid_box.lower;
+  const auto bin_of = [&](std::uint32_t face, int axis) {
+    const double t = (centroids[face][axis] - centroid_box.lower[axis]) / extent[axis];
+    return std::min(SAH_BINS - 1, static_cast<int>(t * SAH_BINS));
+  };
+  double best_cost = std::numeric_limits<double>::infinity();
+  int best_axis = -1;
+  int best_plane = 0;  // faces in bins <= best_plane go left
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(extent[axis] > 0.0)) continue;
+    std::array<Bounds, SAH_BINS> bins;
+    std::array<std::uint32_t, SAH_BINS> counts{};
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const auto bin = static_cast<std::size_t>(bin_of(order[i], axis));
+      bins[bin].grow(triangle_bounds(by_face[order[i]]));
+      ++counts[bin];
+    }
+    std::array<double, SAH_BINS> right_cost{};  // cost of bins [b, SAH_BINS)
+    Bounds right;
+    std::uint32_t right_count = 0;
+    for (std::size_t b = SAH_BINS - 1; b > 0; --b) {
+      right.grow(bins[b]);
+      right_count += counts[b];
+      right_cost[b] = right.half_area() * right_count;
+    }
+    Bounds left;
+    std::uint32_t left_count = 0;
+    for (std::size_t b = 0; b + 1 < SAH_BINS; ++b) {
+      left.grow(bins[b]);
+      left_count += counts[b];
+      if (left_count == 0 || left_count == count) continue;
+      const double cost = left.half_area() * left_count + right_cost[b + 1];
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_plane = static_cast<int>(b);
+      }
+    }
+  }
 
-  const auto left = static_cast<std::uint32_t>(nodes_.size());
+  std::uint32_t middle = begin + count / 2;
+  if (best_axis >= 0) {
+    const auto split =
+        std::partition(order.begin() + begin, order.begin() + end,
+                       [&](std::uint32_t f) { return bin_of(f, best_axis) <= best_plane; });
+    middle = static_cast<std::uint32_t>(split - order.begin());
+  } else {
+    // All centroids in one bin of every axis: halve by count along the longest axis, in a total
+    // order (ties by face number) so that both halves are determined uniquely.
+    int axis = 0;
+    if (extent.y > extent[axis]) axis = 1;
+    if (extent.z > extent[axis]) axis = 2;
+    std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
+                     [&](std::uint32_t i, std::uint32_t j) {
+                       const double ci = centroids[i][axis];
+                       const double cj = centroids[j][axis];
+                       return ci < cj || (ci == cj && i < j);
+                     });
+  }
+
+  const auto left_child = static_cast<std::uint32_t>(nodes_.size());
   nodes_.emplace_back();
   nodes_.emplace_back();
-  nodes_[node].first = left;
+  nodes_[node].first = left_child;
   nodes_[node].count = 0;
-  build(left, begin, middle, order, by_face, centroids, depth + 1);
-  build(left + 1, middle, end, order, by_face, centroids, depth + 1);
+  build(left_child, begin, middle, order, by_face, centroids, depth + 1);
+  build(left_child + 1, middle, end, order, by_face, centroids, depth + 1);
 }
 
 bool TriangleBvh::closest(const Vec3& p, double max_distance2, Hit& hit) const {
@@ -271,6 +350,39 @@ bool TriangleBvh::closest(const Vec3& p, double max_distance2, Hit& hit) const {
     }
   }
   return found;
+}
+
+bool TriangleBvh::any_within(const Vec3& p, double distance2) const {
+  std::array<std::uint32_t, MAX_DEPTH + 4> stack;
+  int top = 0;
+  if (!(box_distance2(p, nodes_[0].lower, nodes_[0].upper) < distance2)) return false;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const Triangle& t = triangles_[i];
+        const double plane = dot(p - t.a, t.normal);
+        if (plane * plane >= distance2) continue;
+        if (norm2(p - closest_point_on_triangle(p, t.a, t.b, t.c).point) < distance2) return true;
+      }
+      continue;
+    }
+    const Node& left = nodes_[node.first];
+    const Node& right = nodes_[node.first + 1];
+    const double dl = box_distance2(p, left.lower, left.upper);
+    const double dr = box_distance2(p, right.lower, right.upper);
+    assert(top + 2 <= static_cast<int>(stack.size()));
+    // Nearer child on top: the likelier to hold a triangle within reach.
+    if (dl <= dr) {
+      if (dr < distance2) stack[top++] = node.first + 1;
+      if (dl < distance2) stack[top++] = node.first;
+    } else {
+      if (dl < distance2) stack[top++] = node.first;
+      if (dr < distance2) stack[top++] = node.first + 1;
+    }
+  }
+  return false;
 }
 
 const Vec3& TriangleBvh::outward_pseudonormal(const Hit& hit) const {

@@ -40,8 +40,8 @@ constexpr core::Vec3 cross(const core::Vec3& a, const core::Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
-/// Median-split AABB tree over the triangles of a closed, consistently outward-oriented mesh,
-/// stored as a flat node array (the two children of a node are adjacent).
+/// AABB tree over the triangles of a closed, consistently outward-oriented mesh, split by a binned
+/// surface-area heuristic and stored as a flat node array (the two children of a node adjacent).
 class TriangleBvh {
  public:
   /// A nearest-triangle answer.
@@ -63,6 +63,9 @@ class TriangleBvh {
   /// rounding, and the traversal order depends on the point alone: the answer, ties included, is
   /// bit for bit the one an unbounded query gives whenever that one is within the bound.
   bool closest(const core::Vec3& p, double max_distance2, Hit& hit) const;
+
+  /// Whether some triangle is closer to `p` than sqrt(distance2); stops at the first one found.
+  bool any_within(const core::Vec3& p, double distance2) const;
 
   /// Unit outward angle-weighted pseudonormal at the feature of `hit` (Baerentzen & Aanaes, IEEE
   /// TVCG 11(3), 2005): the face normal inside a face, the mean of the two face normals on an
@@ -90,12 +93,14 @@ class TriangleBvh {
   using Pseudonormals = std::array<core::Vec3, 7>;
 
   static constexpr std::uint32_t LEAF_SIZE = 4;
-  /// Bound on the depth (median splits give about log2 of the triangle count) and so on the
-  /// traversal stack.
+  /// Candidate split planes per axis: SAH_BINS - 1.
+  static constexpr int SAH_BINS = 32;
+  /// Bound on the depth (and so on the traversal stack); deeper nodes become leaves.
   static constexpr int MAX_DEPTH = 60;
 
-  /// Fills node `node` over order[begin, end) (face numbers), splitting at the median centroid
-  /// along the longest axis of the centroids' extent.
+  /// Fills node `node` over order[begin, end) (face numbers) and, unless it is a leaf, its
+  /// subtrees. The faces of each subtree depend only on the faces of its node (not on the order
+  /// the standard library's algorithms leave them in), so the tree is reproducible.
   void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end,
              std::vector<std::uint32_t>& order, const std::vector<Triangle>& by_face,
              const std::vector<core::Vec3>& centroids, int depth);
@@ -103,7 +108,7 @@ class TriangleBvh {
   /// Pruning slack: 1e-12 of the mesh's diagonal plus its largest coordinate magnitude.
   double slack_ = 0.0;
   std::vector<Node> nodes_;
-  std::vector<Triangle> triangles_;          ///< in leaf order
+  std::vector<Triangle> triangles_;           ///< in leaf order
   std::vector<Pseudonormals> pseudonormals_;  ///< in leaf order
 };
 

@@ -33,10 +33,17 @@ constexpr double GRID_CELLS_LONGEST_AXIS = 32.0;
 constexpr int MAX_PUSHES = 64;
 /// Best grid cells that seed the inradius search.
 constexpr std::size_t INRADIUS_SEEDS = 4;
-/// Pattern-search iterations per seed (each evaluates 26 neighbours).
+/// Pattern-search iterations per seed (each tries up to 26 neighbours).
 constexpr int INRADIUS_MAX_ITERATIONS = 400;
+/// Attempts to raise the clearance of the deepest point found, at most; the refinement stops
+/// after so many failed attempts in a row, each of at most so many pushes (a raise beyond the
+/// inradius never succeeds, and next to the deepest point of a finely faceted sphere every
+/// distance evaluation visits nearly all faces).
+constexpr int INRADIUS_MAX_RAISES = 60;
+constexpr int INRADIUS_MAX_FAILED_RAISES = 10;
+constexpr int INRADIUS_MAX_PUSHES = 6;
 /// Pattern search stops once its step is below this fraction of the diagonal.
-constexpr double INRADIUS_RELATIVE_STEP = 1e-9;
+constexpr double INRADIUS_RELATIVE_STEP = 1e-8;
 /// Draws before sample_interior gives up on a region too small to hit (clearance within a hair
 /// of the inradius) and returns the deepest point found.
 constexpr int MAX_SAMPLE_ATTEMPTS = 1 << 16;
@@ -77,6 +84,125 @@ double evaluate_signed_distance(const TriangleBvh& bvh, const Vec3& point, doubl
     return std::numeric_limits<double>::quiet_NaN();
   }
   return signed_distance_of_hit(bvh, point, hit, tolerance, inward_normal);
+}
+
+/// A wall met by a pushed sphere: the half-space dot(normal, x) >= offset its centre must reach.
+struct WallConstraint {
+  Vec3 normal;
+  double offset = 0.0;
+};
+
+/// The shortest shift of `p` onto the planes of walls[subset] (one to three walls), or false
+/// when their normals are too nearly dependent for the planes to meet nearby.
+bool shift_onto_planes(const Vec3& p, const std::array<const WallConstraint*, 3>& subset, int count,
+                       Vec3& shift) {
+  const WallConstraint& a = *subset[0];
+  const double ba = a.offset - dot(a.normal, p);
+  if (count == 1) {
+    shift = a.normal * ba;
+    return true;
+  }
+  const WallConstraint& b = *subset[1];
+  const double bb = b.offset - dot(b.normal, p);
+  if (count == 2) {
+    // shift = la a.normal + lb b.normal with a.normal . shift = ba, b.normal . shift = bb.
+    const double g = dot(a.normal, b.normal);
+    const double det = 1.0 - g * g;
+    if (!(det > 1e-8)) return false;
+    shift = a.normal * ((ba - g * bb) / det) + b.normal * ((bb - g * ba) / det);
+    return true;
+  }
+  const WallConstraint& c = *subset[2];
+  const double bc = c.offset - dot(c.normal, p);
+  const Vec3 bc_cross = cross(b.normal, c.normal);
+  const double triple = dot(a.normal, bc_cross);
+  if (!(std::abs(triple) > 1e-4)) return false;
+  shift = (bc_cross * ba + cross(c.normal, a.normal) * bb + cross(a.normal, b.normal) * bc) *
+          (1.0 / triple);
+  return true;
+}
+
+/// The shortest shift of `p` into the newest wall and the walls met before it (`walls`, at most
+/// three kept, updated): the nearest point of the intersection of their half-spaces, found by
+/// trying the newest wall alone and with every subset of the others. A wall parallel to the
+/// newest is the same wall, replaced; if no combination satisfies all, the older walls are
+/// forgotten and the shift is along the newest normal alone.
+Vec3 shift_into_walls(const Vec3& p, const WallConstraint& newest,
+                      std::array<WallConstraint, 3>& walls, int& count, double tolerance) {
+  int kept = 0;
+  for (int i = 0; i < count; ++i) {
+    if (dot(walls[static_cast<std::size_t>(i)].normal, newest.normal) < 1.0 - 1e-9) {
+      walls[static_cast<std::size_t>(kept++)] = walls[static_cast<std::size_t>(i)];
+    }
+  }
+  if (kept == 3) {  // keep the two most recent older walls
+    walls[0] = walls[1];
+    walls[1] = walls[2];
+    kept = 2;
+  }
+  walls[static_cast<std::size_t>(kept)] = newest;
+  count = kept + 1;
+
+  const auto satisfies_all = [&](const Vec3& x) {
+    for (int i = 0; i < count; ++i) {
+      const WallConstraint& w = walls[static_cast<std::size_t>(i)];
+      if (dot(w.normal, x) < w.offset - tolerance) return false;
+    }
+    return true;
+  };
+  const WallConstraint* last = &walls[static_cast<std::size_t>(count - 1)];
+  Vec3 best = newest.normal * (newest.offset - dot(newest.normal, p));
+  if (satisfies_all(p + best)) return best;
+  double best_length2 = std::numeric_limits<double>::infinity();
+  bool found = false;
+  // Subsets of the older walls (bit i: wall i), each with the newest.
+  for (int mask = 1; mask < (1 << (count - 1)); ++mask) {
+    std::array<const WallConstraint*, 3> subset{last, nullptr, nullptr};
+    int size = 1;
+    for (int i = 0; i < count - 1; ++i) {
+      if ((mask >> i) & 1)
+        subset[static_cast<std::size_t>(size++)] = &walls[static_cast<std::size_t>(i)];
+    }
+    Vec3 shift;
+    if (shift_onto_planes(p, subset, size, shift) && norm2(shift) < best_length2 &&
+        satisfies_all(p + shift)) {
+      best = shift;
+      best_length2 = norm2(shift);
+      found = true;
+    }
+  }
+  if (!found) {
+    walls[0] = newest;
+    count = 1;
+  }
+  return best;
+}
+
+/// Shifts `point`, whose nearest triangle is `hit`, along the inward normal of the nearest wall
+/// until it is at least `radius` inside (paper section 4.1): true on success, with `point` and
+/// `hit` updated; false after `max_pushes` pushes. In a corner the next nearest wall takes over;
+/// pushing along each normal in turn would zig-zag towards the apex of an acute corner, so the
+/// walls met so far are kept as half-spaces and the point goes to the nearest point that
+/// satisfies them all (at most three walls: a vertex). Each target lies a little beyond the
+/// radius so that rounding cannot leave the sphere a hair short of it. The last nearest point
+/// bounds the next search.
+bool push_clear(const TriangleBvh& bvh, double tolerance, double radius, int max_pushes,
+                Vec3& point, TriangleBvh::Hit& hit) {
+  Vec3 normal;
+  double distance = signed_distance_of_hit(bvh, point, hit, tolerance, &normal);
+  if (distance >= radius) return true;
+  const double overshoot = RELATIVE_TOLERANCE * radius + tolerance;
+  std::array<WallConstraint, 3> walls{};
+  int wall_count = 0;
+  for (int push = 0; push < max_pushes; ++push) {
+    const WallConstraint wall{normal, dot(normal, point) + (radius - distance) + overshoot};
+    point += shift_into_walls(point, wall, walls, wall_count, tolerance);
+    const double bound = norm(point - hit.point) + 2.0 * tolerance;
+    if (!nearest_triangle(bvh, point, bound * bound, hit)) return false;  // NaN
+    distance = signed_distance_of_hit(bvh, point, hit, tolerance, &normal);
+    if (distance >= radius) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -162,7 +288,8 @@ void TriangleMesh::validate_and_orient() {
   const double diagonal = norm(upper - lower);
   double largest_coordinate = 0.0;
   for (int axis = 0; axis < 3; ++axis) {
-    largest_coordinate = std::max({largest_coordinate, std::abs(lower[axis]), std::abs(upper[axis])});
+    largest_coordinate =
+        std::max({largest_coordinate, std::abs(lower[axis]), std::abs(upper[axis])});
   }
   tolerance_ = RELATIVE_TOLERANCE * (diagonal + largest_coordinate);
 
@@ -283,34 +410,30 @@ void TriangleMesh::build_clearance_grid() {
 void TriangleMesh::find_inradius() {
   const double diagonal = norm(bounding_box_.extent());
   const double minimum_step = INRADIUS_RELATIVE_STEP * diagonal;
-  // Compass search over the 26 neighbours of a cubic stencil, halving the step when none
-  // improves: the signed distance has ridges (the medial axis) where axis moves alone stall.
+  // Compass search over the 26 neighbours of a cubic stencil, moving to the first that improves
+  // and halving the step when none does: the signed distance has ridges (the medial axis) where
+  // axis moves alone stall. Deep inside, every face is nearly as near as the nearest, so an exact
+  // distance costs a visit to most of them; "is any face nearer than the current distance?"
+  // stops at the first and settles the usual, unimproving neighbour cheaply.
   const auto climb = [&](Vec3 x) {
     double f = signed_distance(x, nullptr);
     double step = 0.5 * grid_.cell_size;
     for (int iteration = 0; iteration < INRADIUS_MAX_ITERATIONS && step > minimum_step;
          ++iteration) {
-      Vec3 best_x = x;
-      double best_f = f;
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (dx == 0 && dy == 0 && dz == 0) continue;
-            const Vec3 y = x + Vec3{dx * step, dy * step, dz * step};
-            const double fy = signed_distance(y, nullptr);
-            if (fy > best_f) {
-              best_f = fy;
-              best_x = y;
-            }
-          }
+      bool improved = false;
+      for (int neighbour = 0; neighbour < 27 && !improved; ++neighbour) {
+        if (neighbour == 13) continue;  // the centre of the stencil
+        const Vec3 y = x + Vec3{(neighbour % 3 - 1) * step, (neighbour / 3 % 3 - 1) * step,
+                                (neighbour / 9 - 1) * step};
+        if (f > 0.0 && bvh_->any_within(y, f * f)) continue;  // |signed distance| < f there
+        const double fy = signed_distance(y, nullptr);
+        if (fy > f) {
+          x = y;
+          f = fy;
+          improved = true;
         }
       }
-      if (best_f > f) {
-        x = best_x;
-        f = best_f;
-      } else {
-        step *= 0.5;
-      }
+      if (!improved) step *= 0.5;
     }
     return std::make_pair(x, f);
   };
@@ -342,6 +465,40 @@ void TriangleMesh::find_inradius() {
     const Vec3 outward = cross(b - a, c - a) * (1.0 / largest_area);
     const Vec3 start = (a + b + c) * (1.0 / 3.0) - outward * (1e-6 * std::sqrt(largest_area));
     const auto [x, f] = climb(start);
+    if (f > best) {
+      best = f;
+      deepest_point_ = x;
+    }
+  }
+  // The compass search stalls on ridges where no stencil direction climbs (the incentre of a
+  // wedge, where three walls meet). Raising the target clearance and pushing the point clear of
+  // the walls (projecting onto the intersection of up to three offset walls) climbs there.
+  {
+    Vec3 x = deepest_point_;
+    double f = best;
+    double raise = 0.25 * grid_.cell_size;
+    int failures = 0;
+    TriangleBvh::Hit hit;
+    for (int iteration = 0;
+         iteration < INRADIUS_MAX_RAISES && raise > minimum_step &&
+         failures < INRADIUS_MAX_FAILED_RAISES && nearest_triangle(*bvh_, x, INFINITE, hit);
+         ++iteration) {
+      Vec3 y = x;
+      const bool clear = push_clear(*bvh_, tolerance_, f + raise, INRADIUS_MAX_PUSHES, y, hit);
+      // Even pushes that did not reach the target may have found a deeper point.
+      const double fy = signed_distance(y, nullptr);
+      if (fy > f) {
+        x = y;
+        f = fy;
+      }
+      if (clear) {
+        raise = std::min(2.0 * raise, 0.25 * grid_.cell_size);
+        failures = 0;
+      } else {
+        raise *= 0.5;
+        ++failures;
+      }
+    }
     if (f > best) {
       best = f;
       deepest_point_ = x;
@@ -385,8 +542,8 @@ double TriangleMesh::signed_distance(const Vec3& point, Vec3* inward_normal) con
   double bound2 = INFINITE;
   std::uint32_t cell = 0;
   if (locate_cell(point, cell)) {
-    const double bound = std::abs(grid_.centre_distance[cell]) +
-                         norm(point - cell_centre(cell)) + 2.0 * tolerance_;
+    const double bound =
+        std::abs(grid_.centre_distance[cell]) + norm(point - cell_centre(cell)) + 2.0 * tolerance_;
     bound2 = bound * bound;
   }
   return evaluate_signed_distance(*bvh_, point, bound2, tolerance_, inward_normal);
@@ -417,29 +574,15 @@ Vec3 TriangleMesh::push_inside(const Vec3& centre, double radius) const {
     if (in_grid) {
       const double centre_distance = grid_.centre_distance[cell];
       if (to_cell_centre == INFINITE) to_cell_centre = norm(centre - cell_centre(cell));
-      if (centre_distance > tolerance_ &&
-          to_cell_centre + tolerance_ < radius + centre_distance) {
+      if (centre_distance > tolerance_ && to_cell_centre + tolerance_ < radius + centre_distance) {
         return centre;
       }
     }
     if (!nearest_triangle(*bvh_, centre, INFINITE, hit)) return centre;  // NaN centre
   }
-  Vec3 normal;
-  double distance = signed_distance_of_hit(*bvh_, centre, hit, tolerance_, &normal);
-  if (distance >= radius) return centre;
-
-  // Shift along the inward normal of the nearest wall until clear; corners of the region need
-  // one push per wall. Each push goes a little beyond the target so that rounding cannot leave
-  // the sphere a hair short of it. The last nearest point bounds the next search.
-  const double overshoot = RELATIVE_TOLERANCE * radius + tolerance_;
+  if (signed_distance_of_hit(*bvh_, centre, hit, tolerance_, nullptr) >= radius) return centre;
   Vec3 point = centre;
-  for (int push = 0; push < MAX_PUSHES; ++push) {
-    point += (radius - distance + overshoot) * normal;
-    const double bound = norm(point - hit.point) + 2.0 * tolerance_;
-    if (!nearest_triangle(*bvh_, point, bound * bound, hit)) return centre;
-    distance = signed_distance_of_hit(*bvh_, point, hit, tolerance_, &normal);
-    if (distance >= radius) return point;
-  }
+  if (push_clear(*bvh_, tolerance_, radius, MAX_PUSHES, point, hit)) return point;
   return fall_back_towards_deepest_point(point, radius);
 }
 

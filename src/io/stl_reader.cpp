@@ -91,8 +91,8 @@ class StlParser {
   Vec3 scaled_point(double x, double y, double z, std::size_t triangle) const {
     const Vec3 p{x * scale_, y * scale_, z * scale_};
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      fail(fmt::format("triangle {} has a non-finite coordinate ({}, {}, {}){}", triangle + 1, x,
-                       y, z,
+      fail(fmt::format("triangle {} has a non-finite coordinate ({}, {}, {}){}", triangle + 1, x, y,
+                       z,
                        std::isfinite(x) && std::isfinite(y) && std::isfinite(z)
                            ? fmt::format(" once scaled by {}", scale_)
                            : std::string()));
@@ -178,8 +178,8 @@ class StlParser {
           break;
         case Expect::vertex: {
           if (words.size() != 4 || !equals(keyword, "vertex") || !numbers(words, 1)) {
-            syntax_error(fmt::format("'vertex <x> <y> <z>' (vertex {} of 3)", vertices_in_facet + 1),
-                         line);
+            syntax_error(
+                fmt::format("'vertex <x> <y> <z>' (vertex {} of 3)", vertices_in_facet + 1), line);
           }
           const double x = *detail::parse_double(words[1]);
           const double y = *detail::parse_double(words[2]);
@@ -204,9 +204,9 @@ class StlParser {
       }
     }
     if (expect != Expect::solid) {
-      fail(fmt::format("unexpected end of file after line {} (inside a {})", line_number,
-                       expect == Expect::facet_or_endsolid ? "solid: 'endsolid' missing"
-                                                           : "facet"));
+      fail(
+          fmt::format("unexpected end of file after line {} (inside a {})", line_number,
+                      expect == Expect::facet_or_endsolid ? "solid: 'endsolid' missing" : "facet"));
     }
     if (corners.empty()) fail("no triangles (ASCII STL without a facet)");
     if (corners.size() / 3 > MAX_TRIANGLES) {

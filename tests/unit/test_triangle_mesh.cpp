@@ -72,8 +72,8 @@ void orient_convex(MeshData& mesh, const Vec3& centre) {
 MeshData box_mesh(const Vec3& low, const Vec3& high) {
   MeshData mesh;
   for (std::uint32_t i = 0; i < 8; ++i) {
-    mesh.vertices.push_back({(i & 1) ? high.x : low.x, (i & 2) ? high.y : low.y,
-                             (i & 4) ? high.z : low.z});
+    mesh.vertices.push_back(
+        {(i & 1) ? high.x : low.x, (i & 2) ? high.y : low.y, (i & 4) ? high.z : low.z});
   }
   for (int axis = 0; axis < 3; ++axis) {
     for (std::uint32_t side = 0; side < 2; ++side) {
@@ -148,6 +148,34 @@ MeshData l_prism_mesh() {
   return mesh;
 }
 
+/// The regular tetrahedron with vertices (1,1,1), (1,-1,-1), (-1,1,-1), (-1,-1,1): inradius
+/// 1/sqrt(3), dihedral angles of 70.5 degrees.
+MeshData tetrahedron_mesh() {
+  MeshData mesh;
+  mesh.vertices = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  mesh.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  orient_convex(mesh, {0, 0, 0});
+  return mesh;
+}
+
+/// The triangle (0,0), (10,0), (10,1.76) (an acute corner of 10 degrees at the origin) extruded
+/// over 0 <= z <= 3.
+MeshData wedge_mesh() {
+  MeshData mesh;
+  const std::array<std::array<double, 2>, 3> footprint{{{0, 0}, {10, 0}, {10, 1.76}}};
+  for (std::uint32_t z = 0; z < 2; ++z) {
+    for (const auto& p : footprint) mesh.vertices.push_back({p[0], p[1], 3.0 * z});
+  }
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const std::uint32_t next = (k + 1) % 3;
+    mesh.faces.push_back({k, next, 3 + next});
+    mesh.faces.push_back({k, 3 + next, 3 + k});
+  }
+  mesh.faces.push_back({3, 4, 5});
+  mesh.faces.push_back({0, 2, 1});
+  return mesh;
+}
+
 TriangleMesh build(const MeshData& data) { return TriangleMesh(data.vertices, data.faces); }
 
 // ---- brute force, independent of the library's algorithms ----
@@ -166,8 +194,8 @@ double triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec
       dot(cross(a - c, q - c), n) >= 0.0) {
     return norm2(p - q);
   }
-  return std::min({segment_distance2(p, a, b), segment_distance2(p, b, c),
-                   segment_distance2(p, c, a)});
+  return std::min(
+      {segment_distance2(p, a, b), segment_distance2(p, b, c), segment_distance2(p, c, a)});
 }
 
 double brute_distance(const TriangleMesh& mesh, const Vec3& p) {
@@ -239,7 +267,8 @@ std::vector<Vec3> probe_points(const TriangleMesh& mesh, RandomEngine& engine, i
   const auto box = mesh.bounding_box();
   const Vec3 margin = box.extent() * 0.2;
   std::vector<Vec3> points;
-  for (int i = 0; i < spread; ++i) points.push_back(uniform_point(engine, box.lower - margin, box.upper + margin));
+  for (int i = 0; i < spread; ++i)
+    points.push_back(uniform_point(engine, box.lower - margin, box.upper + margin));
   const double size = norm(box.extent());
   for (int i = 0; i < near_features; ++i) {
     const Face& f = mesh.faces()[pebblepack::core::uniform_index(engine, mesh.faces().size())];
@@ -309,8 +338,8 @@ TEST(TriangleMesh, OctahedronAndFacetedCylinderVolumesAndInradiiMatchTheClosedFo
   // On a facet's mid-line at mid-height, outside by 1: the closed form of the polygon.
   const double angle = std::numbers::pi / n;
   Vec3 normal;
-  const double d =
-      cylinder.signed_distance({(apothem + 1.0) * std::cos(angle), (apothem + 1.0) * std::sin(angle), 7.0}, &normal);
+  const double d = cylinder.signed_distance(
+      {(apothem + 1.0) * std::cos(angle), (apothem + 1.0) * std::sin(angle), 7.0}, &normal);
   EXPECT_NEAR(d, -1.0, 1e-12);
   EXPECT_NEAR(normal.x, -std::cos(angle), 1e-12);
   EXPECT_NEAR(normal.y, -std::sin(angle), 1e-12);
@@ -320,6 +349,20 @@ TEST(TriangleMesh, OctahedronAndFacetedCylinderVolumesAndInradiiMatchTheClosedFo
   EXPECT_NEAR(l_prism.volume(), (900.0 - 225.0) * 15.0, 1e-9);
   EXPECT_LE(l_prism.inradius(), 7.5);
   EXPECT_GE(l_prism.inradius(), 7.5 - 1e-6);
+
+  const TriangleMesh tetrahedron = build(tetrahedron_mesh());
+  EXPECT_NEAR(tetrahedron.volume(), 8.0 / 3.0, 1e-12);
+  EXPECT_LE(tetrahedron.inradius(), 1.0 / std::sqrt(3.0));
+  EXPECT_GE(tetrahedron.inradius(), 1.0 / std::sqrt(3.0) - 1e-6);
+
+  // The wedge's inscribed sphere touches its three sides (the incircle of the footprint, radius
+  // twice the area over the perimeter), not its end plates 3 apart: where the three walls meet.
+  const TriangleMesh wedge = build(wedge_mesh());
+  const double perimeter = 10.0 + 1.76 + std::hypot(10.0, 1.76);
+  const double incircle = 10.0 * 1.76 / perimeter;
+  EXPECT_NEAR(wedge.volume(), 0.5 * 10.0 * 1.76 * 3.0, 1e-12);
+  EXPECT_LE(wedge.inradius(), incircle);
+  EXPECT_GE(wedge.inradius(), incircle - 1e-6);
 }
 
 // ---- brute force ----
@@ -370,14 +413,16 @@ TEST(TriangleMesh, PushInsideClearsEveryWallByBruteForce) {
   const std::vector<TriangleMesh> meshes = {build(box_mesh({0, 0, 0}, {1, 2, 3})),
                                             build(l_prism_mesh()),
                                             build(faceted_cylinder_mesh(10.0, 20.0, 128)),
-                                            build(octahedron_mesh(1.0))};
+                                            build(octahedron_mesh(1.0)),
+                                            build(tetrahedron_mesh()),
+                                            build(wedge_mesh())};
   for (const TriangleMesh& mesh : meshes) {
     const auto box = mesh.bounding_box();
     for (const double fraction : {0.02, 0.3, 0.9, 1.0}) {
       const double radius = fraction * mesh.inradius();
       for (int i = 0; i < 300; ++i) {
-        const Vec3 centre = uniform_point(engine, box.lower - box.extent() * 0.1,
-                                          box.upper + box.extent() * 0.1);
+        const Vec3 centre =
+            uniform_point(engine, box.lower - box.extent() * 0.1, box.upper + box.extent() * 0.1);
         expect_pushed_inside(mesh, centre, radius);
       }
     }
@@ -513,7 +558,8 @@ TEST(TriangleMesh, SampleInteriorIsReproducibleAndRejectsBadClearances) {
   RandomEngine a = make_random_engine(5);
   RandomEngine b = make_random_engine(5);
   const TriangleMesh copy = mesh;
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(mesh.sample_interior(a, 1.0), copy.sample_interior(b, 1.0));
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(mesh.sample_interior(a, 1.0), copy.sample_interior(b, 1.0));
   // At the inradius itself the region is (nearly) a point: still a point that far inside.
   const Vec3 deepest = mesh.sample_interior(a, mesh.inradius());
   EXPECT_GE(mesh.signed_distance(deepest, nullptr), mesh.inradius());

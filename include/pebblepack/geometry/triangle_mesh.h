@@ -13,7 +13,9 @@ class TriangleBvh;
 
 /// The region enclosed by a closed, consistently oriented triangle mesh (for instance read from
 /// STL), in the coordinates of its vertices. Distance queries go through a bounding-volume
-/// hierarchy over the faces; points provably far from the surface are answered without one.
+/// hierarchy over the faces, the side of the surface from angle-weighted pseudonormals; points
+/// provably far from the surface are answered without one. Self-intersecting surfaces are not
+/// detected (their inside is not well defined).
 class TriangleMesh final : public Container {
  public:
   /// Vertex indices of one triangle, counter-clockwise seen from outside.
@@ -40,10 +42,20 @@ class TriangleMesh final : public Container {
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return {false, false, false}; }
+  /// A lower bound of the radius of the largest inscribed sphere, found by searching from the
+  /// deepest cells of the clearance grid: the clearance of an actual point, short of the true
+  /// inradius by a small margin (about 1e-8 of the diagonal for polyhedra where the search
+  /// converges, more where it stalls on a ridge).
   double inradius() const override;
+  /// Rejection sampling from the grid cells that can hold points this far inside (uniform).
+  /// Within a hair of the inradius, where the accepted region has (nearly) no volume, the deepest
+  /// point found is returned after 65536 draws.
   core::Vec3 sample_interior(core::RandomEngine& engine, double clearance) const override;
   double signed_distance(const core::Vec3& point, core::Vec3* inward_normal) const override;
+  /// Pushes along the nearest wall's inward normal, then onto the walls met so far together (a
+  /// corner), until clear; where that fails (64 pushes), bisects towards the deepest point.
   core::Vec3 push_inside(const core::Vec3& centre, double radius) const override;
+  /// The mesh with every vertex multiplied by `factor` (finite, > 0), rebuilt.
   std::unique_ptr<Container> scaled(double factor) const override;
   std::unique_ptr<Container> clone() const override;
 
@@ -52,12 +64,12 @@ class TriangleMesh final : public Container {
   /// cell centre: a point within a cell is at least that minus half the cell diagonal from the
   /// surface (the distance is 1-Lipschitz), which lets far spheres skip the BVH.
   struct ClearanceGrid {
-    core::Vec3 origin;                    ///< lower corner of cell (0, 0, 0)
-    double cell_size = 0.0;               ///< edge of a cubic cell
-    double inverse_cell_size = 0.0;       ///< 1 / cell_size
-    double half_diagonal = 0.0;           ///< half the diagonal of a cell
+    core::Vec3 origin;                     ///< lower corner of cell (0, 0, 0)
+    double cell_size = 0.0;                ///< edge of a cubic cell
+    double inverse_cell_size = 0.0;        ///< 1 / cell_size
+    double half_diagonal = 0.0;            ///< half the diagonal of a cell
     std::array<std::uint32_t, 3> cells{};  ///< cells along x, y, z
-    std::vector<double> centre_distance;  ///< signed distance at each centre, x fastest
+    std::vector<double> centre_distance;   ///< signed distance at each centre, x fastest
     /// Cells by decreasing upper bound of their largest signed distance (centre_distance plus
     /// half_diagonal), and those bounds: the candidates sample_interior draws from.
     std::vector<std::uint32_t> cells_by_upper_bound;

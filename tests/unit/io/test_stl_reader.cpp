@@ -143,7 +143,8 @@ TEST(StlReader, BinaryWhoseHeaderBeginsWithSolidIsReadAsBinary) {
 }
 
 TEST(StlReader, ExampleMeshesLoad) {
-  const std::filesystem::path meshes = std::filesystem::path(PEBBLEPACK_SOURCE_DIR) / "examples" / "meshes";
+  const std::filesystem::path meshes =
+      std::filesystem::path(PEBBLEPACK_SOURCE_DIR) / "examples" / "meshes";
   const auto cylinder = read_stl(meshes / "faceted_cylinder.stl", 1e-3);
   EXPECT_EQ(cylinder.faces().size(), 512u);
   EXPECT_EQ(cylinder.vertices().size(), 258u);
@@ -187,9 +188,9 @@ TEST(StlReader, BrokenFilesGiveOneClearErrorEach) {
   std::string lying(84, 'x');
   lying.replace(80, 4, std::string(4, '\xff'));
   const auto huge = dir.write("huge.stl", lying);
-  EXPECT_THAT(error_of(huge), StartsWith(prefix(huge) +
-                                         "header says 4294967295 triangles (needs 214748364834 "
-                                         "bytes) but the file has 84 bytes"));
+  EXPECT_THAT(error_of(huge),
+              StartsWith(prefix(huge) + "header says 4294967295 triangles (needs 214748364834 "
+                                        "bytes) but the file has 84 bytes"));
 
   const auto short_garbage = dir.write("short.stl", "\x01\x02garbage");
   EXPECT_THAT(error_of(short_garbage), StartsWith(prefix(short_garbage) + "not an STL file"));
@@ -226,8 +227,7 @@ TEST(StlReader, BrokenFilesGiveOneClearErrorEach) {
   std::vector<Triangle> open_triangles = triangles;
   open_triangles.pop_back();
   const auto open = dir.write("open.stl", binary_stl(open_triangles));
-  EXPECT_THAT(error_of(open),
-              StartsWith(prefix(open) + "TriangleMesh: not closed (edge "));
+  EXPECT_THAT(error_of(open), StartsWith(prefix(open) + "TriangleMesh: not closed (edge "));
 
   // A coordinate that overflows once scaled.
   std::string overflow = binary_stl(triangles);
@@ -268,7 +268,8 @@ TEST(StlReader, GarbageAndTruncationsNeverCrash) {
     if (i % 3 == 1 && length >= 84) {
       bytes.resize(84 + 50 * ((length - 84) / 50));
       const auto count = static_cast<std::uint32_t>((bytes.size() - 84) / 50);
-      for (int k = 0; k < 4; ++k) bytes[static_cast<std::size_t>(80 + k)] = static_cast<char>((count >> (8 * k)) & 0xffu);
+      for (int k = 0; k < 4; ++k)
+        bytes[static_cast<std::size_t>(80 + k)] = static_cast<char>((count >> (8 * k)) & 0xffu);
     }
     try_read(bytes);
   }
