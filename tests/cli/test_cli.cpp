@@ -485,6 +485,53 @@ std::string with(const std::string& from, const std::string& to) {
   return text.replace(at, from.size(), to);
 }
 
+/// An ASCII STL of the unit cube (12 outward triangles), leaving out triangle `skip` (-1: none)
+/// and reversing triangle `flip` (-1: none).
+std::string cube_stl(int skip, int flip) {
+  // Vertex k is (k & 1, k >> 1 & 1, k >> 2 & 1).
+  const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                            {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  std::string text = "solid cube\n";
+  for (int f = 0; f < 12; ++f) {
+    if (f == skip) continue;
+    const int* c = faces[f];
+    const int order[3] = {c[0], f == flip ? c[2] : c[1], f == flip ? c[1] : c[2]};
+    text += "facet normal 0 0 0\nouter loop\n";
+    for (int k : order) {
+      text += "vertex " + std::to_string(k & 1) + " " + std::to_string(k >> 1 & 1) + " " +
+              std::to_string(k >> 2 & 1) + "\n";
+    }
+    text += "endloop\nendfacet\n";
+  }
+  return text + "endsolid cube\n";
+}
+
+/// A binary STL header claiming `claimed` triangles followed by `present` zeroed triangles.
+std::string binary_stl(std::uint32_t claimed, std::size_t present) {
+  std::string bytes(80, ' ');
+  for (int k = 0; k < 4; ++k) bytes += static_cast<char>((claimed >> (8 * k)) & 0xff);
+  return bytes + std::string(50 * present, '\0');
+}
+
+// The control of the bad-mesh cases below: the intact cube packs (in millimetres, scale 1e-3).
+TEST(Cli, PacksInTheIntactStlCube) {
+  Sandbox box;
+  box.write("bed.stl", cube_stl(-1, -1));
+  std::string config = with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\"\nscale = 10e-3");
+  box.write("cfg.toml", config);
+  const RunResult r = box.run({"pack", "cfg.toml", "-q"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto p = pebblepack::io::read_packing_csv(box.work() / "out" / "packing.csv");
+  ASSERT_EQ(p.centres.size(), 300u);
+  for (std::size_t i = 0; i < p.centres.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(p.centres[i][a] - p.radii[i], -1e-15);
+      EXPECT_LE(p.centres[i][a] + p.radii[i], 10e-3 + 1e-15);
+    }
+  }
+  expect_no_overlap(p, {0.0, 0.0, 0.0});
+}
+
 std::vector<BadInput> bad_inputs() {
   const std::vector<std::string> pack = {"pack", "cfg.toml"};
   const auto plus = [&](std::vector<std::string> more) {
@@ -616,6 +663,13 @@ std::vector<BadInput> bad_inputs() {
          "vertex 0 1 0\nendloop\nendfacet\nendsolid x\n"}},
        pack,
        {"container.file: ", "bed.stl"}},
+      {"OpenMesh", with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""), {{"bed.stl", cube_stl(5, -1)}}, pack,
+       {"container.file: ", "bed.stl", "not closed"}},
+      {"MeshWithAFlippedFace", with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""), {{"bed.stl", cube_stl(-1, 7)}}, pack,
+       {"container.file: ", "bed.stl", "not consistently oriented"}},
+      {"EmptyMeshFile", with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""), {{"bed.stl", ""}}, pack, {"bed.stl", "empty file"}},
+      {"TruncatedBinaryMesh", with("\"periodic_box\"", "\"mesh\"\nfile = \"bed.stl\""), {{"bed.stl", binary_stl(12, 5)}}, pack,
+       {"bed.stl", "header says 12 triangles"}},
       {"PackingFractionInAPeriodicBox",
        with("count = 300", "packing_fraction = 0.5"),
        {},
