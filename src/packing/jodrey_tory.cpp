@@ -9,6 +9,10 @@
 #include <numeric>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fmt/format.h>
 
 #include "pebblepack/core/random.h"
@@ -167,6 +171,27 @@ class JodreyToryState {
     s.y += static_cast<std::uint64_t>(round_units(shift.y * inverse_unit_.y));
     s.z += static_cast<std::uint64_t>(round_units(shift.z * inverse_unit_.z));
   }
+  /// Step 3 for sphere i, which has just been displaced by `moved` (engine units): apply_walls,
+  /// skipped while the sphere is provably clear of every wall. wall_slack_[i] is a lower bound
+  /// on signed_distance - f_I r~_out - wall_margin_ at the last check, less the distances moved
+  /// since: the signed distance changes by at most the distance moved and r~_out never grows, so
+  /// a positive slack means push_inside would return the centre unchanged (the trajectory is
+  /// the same either way).
+  void apply_walls_after_move(std::uint32_t i, double moved) {
+    double& slack = wall_slack_[i];
+    slack -= std::abs(moved) + wall_rounding_;
+    Sphere& s = spheres_[i];
+    if (slack > 0.0) {
+#ifndef NDEBUG
+      const Vec3 p = position(i);
+      const Vec3 q = container_->push_inside(p, s.f * outer_);
+      assert(q.x == p.x && q.y == p.y && q.z == p.z && "JodreyTory: wall slack is wrong");
+#endif
+      return;
+    }
+    apply_walls(s);
+    slack = container_->signed_distance(position(i), nullptr) - s.f * outer_ - wall_margin_;
+  }
   /// Minimum-image vector from sphere a to sphere b in engine units.
   Vec3 separation(const Sphere& a, const Sphere& b) const {
     return {static_cast<double>(static_cast<std::int64_t>(b.x - a.x)) * unit_.x,
@@ -191,34 +216,92 @@ class JodreyToryState {
     const Sphere& s = spheres_[i];
     return {s.ref_x, s.ref_y, s.ref_z, i};
   }
-  /// Calls f(j) for every sphere j != i whose reference centre lies within the list cutoff
-  /// (f_I + f_J) r~_out + skin of sphere i's.
-  template <class F>
-  void neighbours_of_reference(std::uint32_t i, F&& f) const {
+  /// Fills candidates_[0, count) with every sphere j != i whose reference centre lies within the
+  /// list cutoff (f_I + f_J) r~_out + skin of sphere i's, in grid order, and returns count.
+  std::uint32_t gather_neighbours_of_reference(std::uint32_t i) {
+    // Everything the loop reads is held in locals, so that its stores cannot force reloads.
     const Sphere& a = spheres_[i];
+    const std::uint32_t ref_x = a.ref_x, ref_y = a.ref_y, ref_z = a.ref_z;
     const Vec3 unit = unit32_;
     const double f_i = a.f;
     // The largest cutoff (f_J <= 1) rejects most candidates before their spheres are read.
     const double widest = (f_i + 1.0) * outer_ + skin_;
     const double widest2 = widest * widest;
-    grid_.for_each_near(a.ref_x, a.ref_y, a.ref_z, [&](const ReferenceEntry& e) {
-      const double dx = static_cast<double>(static_cast<std::int32_t>(e.x - a.ref_x)) * unit.x;
-      const double dy = static_cast<double>(static_cast<std::int32_t>(e.y - a.ref_y)) * unit.y;
-      const double dz = static_cast<double>(static_cast<std::int32_t>(e.z - a.ref_z)) * unit.z;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= widest2 || e.item == i) return;
-      const double cut = (f_i + spheres_[e.item].f) * outer_ + skin_;
-      if (d2 < cut * cut) f(e.item);
+    std::uint32_t count = 0;
+#if defined(__SSE2__)
+    const __m128i ref_xxyy = _mm_setr_epi32(static_cast<int>(ref_x), static_cast<int>(ref_x),
+                                            static_cast<int>(ref_y), static_cast<int>(ref_y));
+    const __m128i ref_zz = _mm_set1_epi32(static_cast<int>(ref_z));
+    const __m128d unit_x = _mm_set1_pd(unit.x);
+    const __m128d unit_y = _mm_set1_pd(unit.y);
+    const __m128d unit_z = _mm_set1_pd(unit.z);
+    const __m128d widest2_v = _mm_set1_pd(widest2);
+#endif
+    grid_.for_each_cell_near(ref_x, ref_y, ref_z, [&](const ReferenceEntry* e,
+                                                      const ReferenceEntry* last) {
+      std::uint32_t n = count;
+      const std::size_t room = n + static_cast<std::size_t>(last - e);
+      if (room > candidates_.size()) {
+        candidates_.resize(2 * room);
+        candidate_d2_.resize(2 * room);
+      }
+      std::uint32_t* const items = candidates_.data();
+      double* const d2s = candidate_d2_.data();
+#if defined(__SSE2__)
+      // Two entries at a time in SSE2 (every x86-64 has it): the same int32 differences,
+      // conversions, products and sums as the scalar loop below, in the same order, so the same
+      // squared distances bit for bit.
+      for (; last - e >= 2; e += 2) {
+        const __m128i e0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e));
+        const __m128i e1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + 1));
+        const __m128i xy = _mm_sub_epi32(_mm_unpacklo_epi32(e0, e1), ref_xxyy);  // x0 x1 y0 y1
+        const __m128i zi = _mm_unpackhi_epi32(e0, e1);                           // z0 z1 i0 i1
+        const __m128d dx = _mm_mul_pd(_mm_cvtepi32_pd(xy), unit_x);
+        const __m128d dy = _mm_mul_pd(_mm_cvtepi32_pd(_mm_unpackhi_epi64(xy, xy)), unit_y);
+        const __m128d dz = _mm_mul_pd(_mm_cvtepi32_pd(_mm_sub_epi32(zi, ref_zz)), unit_z);
+        const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
+                                      _mm_mul_pd(dz, dz));
+        const auto inside =
+            static_cast<std::uint32_t>(_mm_movemask_pd(_mm_cmplt_pd(d2, widest2_v)));
+        items[n] = e[0].item;
+        _mm_storel_pd(d2s + n, d2);
+        n += inside & 1u;
+        items[n] = e[1].item;
+        _mm_storeh_pd(d2s + n, d2);
+        n += inside >> 1;
+      }
+#endif
+      for (; e != last; ++e) {
+        const double dx = static_cast<double>(static_cast<std::int32_t>(e->x - ref_x)) * unit.x;
+        const double dy = static_cast<double>(static_cast<std::int32_t>(e->y - ref_y)) * unit.y;
+        const double dz = static_cast<double>(static_cast<std::int32_t>(e->z - ref_z)) * unit.z;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        // Branch-free: every entry is written and kept only if within the widest cutoff (a
+        // branch here would be mispredicted about once in three).
+        items[n] = e->item;
+        d2s[n] = d2;
+        n += d2 < widest2 ? 1u : 0u;
+      }
+      count = n;
     });
+    // The exact cutoff, and i itself (in its own cell) dropped.
+    std::uint32_t kept = 0;
+    for (std::uint32_t c = 0; c < count; ++c) {
+      const std::uint32_t j = candidates_[c];
+      const double cut = (f_i + spheres_[j].f) * outer_ + skin_;
+      if (candidate_d2_[c] < cut * cut && j != i) candidates_[kept++] = j;
+    }
+    return kept;
   }
   /// Calls f(i, j) once for every pair i > j of spheres within the list cutoff of each other's
   /// reference centres (the initial build).
   template <class F>
-  void for_each_candidate_pair(F&& f) const {
+  void for_each_candidate_pair(F&& f) {
     for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
-      neighbours_of_reference(i, [&](std::uint32_t j) {
-        if (j < i) f(i, j);
-      });
+      const std::uint32_t count = gather_neighbours_of_reference(i);
+      for (std::uint32_t c = 0; c < count; ++c) {
+        if (candidates_[c] < i) f(i, candidates_[c]);
+      }
     }
   }
   /// Squared distance of sphere a from its reference centre.
@@ -255,6 +338,11 @@ class JodreyToryState {
   std::unique_ptr<geometry::Container> container_;
   std::array<bool, 3> periodic_{};
   bool has_walls_ = false;  ///< whether any wall bounds the container (step 3 is needed)
+  /// Walls only: per sphere, the clearance left before step 3 must look (see
+  /// apply_walls_after_move); 0 at the start, so that the first move of each sphere checks.
+  std::vector<double> wall_slack_;
+  double wall_margin_ = 0.0;    ///< kept clear of rounding in the containers' distances
+  double wall_rounding_ = 0.0;  ///< bound on the rounding of one displacement to whole units
   std::vector<double> diameters_;
   JodreyToryParameters parameters_;
   core::RandomEngine engine_;
@@ -273,7 +361,9 @@ class JodreyToryState {
   std::vector<std::uint32_t> changed_;
   std::vector<std::uint32_t> to_rescan_;
   std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
-  std::vector<std::uint32_t> new_entries_;
+  /// Output of gather_neighbours_of_reference: candidate spheres and their squared distances.
+  std::vector<std::uint32_t> candidates_;
+  std::vector<double> candidate_d2_;
 
   double volume_factor_ = 0.0;     ///< phi_n = volume_factor_ * r_out^3
   double initial_outer_ = 0.0;     ///< r~_out(0)
@@ -435,6 +525,13 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     set_reference(sphere);
   }
   centres = {};  // the spheres hold the centres now; keep the peak memory down
+  if (has_walls_) {
+    wall_slack_.assign(n, 0.0);
+    // Far above the rounding of any container's distances, far below any physical scale.
+    wall_margin_ = 1e-6 * core::norm(edges);
+    // Rounding a displacement to whole units moves it by at most half a unit per axis.
+    wall_rounding_ = unit_.x + unit_.y + unit_.z;
+  }
   // Cells at least `reach` wide, so the 27 cells around a sphere hold all its candidates.
   std::array<std::uint32_t, 3> cells;
   for (int a = 0; a < 3; ++a) {
@@ -472,7 +569,8 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   minimum_ = BlockMinimum(std::move(keys));
   changed_.reserve(256);
   to_rescan_.reserve(256);
-  new_entries_.reserve(256);
+  candidates_.resize(512);
+  candidate_d2_.resize(512);
 }
 
 void JodreyToryState::rebuild_list(std::uint32_t i) {
@@ -490,16 +588,16 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
   grid_.move(old_cell, reference_entry(i));
 
   // New neighbours join both lists; old ones found again are only unmarked.
-  new_entries_.clear();
-  neighbours_of_reference(i, [&](std::uint32_t j) {
+  const std::uint32_t count = gather_neighbours_of_reference(i);
+  for (std::uint32_t c = 0; c < count; ++c) {
+    const std::uint32_t j = candidates_[c];
     Sphere& b = spheres[j];
-    new_entries_.push_back(j);
     if (b.mark == old_tag) {
       b.mark = 0;
     } else {
       lists_.append(j, i);
     }
-  });
+  }
   // Old neighbours not found again leave; those whose nearest was i must look again.
   for (const std::uint32_t* w = lists_.begin(i); w != lists_.end(i); ++w) {
     const std::uint32_t k = *w;
@@ -508,8 +606,7 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
       if (spheres[k].nearest == i) mark_rescan(k);
     }
   }
-  lists_.clear(i);
-  for (const std::uint32_t j : new_entries_) lists_.append(i, j);
+  lists_.assign(i, candidates_.data(), count);
 }
 
 void JodreyToryState::rescan(std::uint32_t i) {
@@ -638,8 +735,8 @@ bool JodreyToryState::step() {
   displace(b, u, move_j);
   // 3. Walls: a moved sphere crossing one is shifted back inside along the inward normal.
   if (has_walls_) {
-    apply_walls(a);
-    apply_walls(b);
+    apply_walls_after_move(i, move_i);
+    apply_walls_after_move(j, move_j);
   }
 
   // 4. r~_in incrementally: only the moved spheres and their neighbours change.

@@ -75,6 +75,16 @@ class ReferenceGrid {
   /// each cell once even where fewer than three cells span an axis.
   template <class F>
   void for_each_near(std::uint32_t x, std::uint32_t y, std::uint32_t z, F&& f) const {
+    for_each_cell_near(x, y, z, [&](const ReferenceEntry* first, const ReferenceEntry* last) {
+      for (const ReferenceEntry* e = first; e != last; ++e) f(*e);
+    });
+  }
+
+  /// Calls f(first, last) with the entries [first, last) of each cell in the 3x3x3 block of
+  /// cells around the cell of (x, y, z), each cell once even where fewer than three cells span
+  /// an axis (a whole cell at a time, so that the caller's loop over it can be branch-free).
+  template <class F>
+  void for_each_cell_near(std::uint32_t x, std::uint32_t y, std::uint32_t z, F&& f) const {
     const std::array<std::uint32_t, 3> c = {axis_cell(x, 0), axis_cell(y, 1), axis_cell(z, 2)};
     std::array<std::array<std::uint32_t, 3>, 3> axis_cells;
     std::array<int, 3> axis_count;
@@ -98,10 +108,7 @@ class ReferenceGrid {
         const std::uint32_t row = (axis_cells[2][iz] * cells_[1] + axis_cells[1][iy]) * cells_[0];
         for (int ix = 0; ix < axis_count[0]; ++ix) {
           const std::uint32_t cell = row + axis_cells[0][ix];
-          for (const ReferenceEntry *e = lists_.begin(cell), *end = lists_.end(cell); e != end;
-               ++e) {
-            f(*e);
-          }
+          f(lists_.begin(cell), lists_.end(cell));
         }
       }
     }

@@ -48,6 +48,13 @@ class FlatLists {
   }
   /// Empties owner i's list (its slots stay reserved).
   void clear(std::uint32_t i) { size_[i] = 0; }
+  /// Replaces owner i's list by the `count` entries at `values` (which must not lie in the pool).
+  void assign(std::uint32_t i, const T* values, std::uint32_t count) {
+    size_[i] = 0;
+    if (count > capacity_[i]) grow(i, count);
+    std::copy_n(values, count, pool_.data() + begin_[i]);
+    size_[i] = count;
+  }
 
   /// Bytes held by the pool and the per-owner bookkeeping.
   std::size_t memory_bytes() const {
@@ -87,9 +94,11 @@ class FlatLists {
     pool_.resize(live_slots_);
   }
 
-  void grow(std::uint32_t i) {
+  /// Moves owner i's list to new room for at least `at_least` entries and half as many again
+  /// as it had room for.
+  void grow(std::uint32_t i, std::uint32_t at_least = 0) {
     const std::uint32_t old_capacity = capacity_[i];
-    const std::uint32_t new_capacity = old_capacity + old_capacity / 2 + 4;
+    const std::uint32_t new_capacity = std::max(old_capacity + old_capacity / 2 + 4, at_least);
     if (pool_.size() + new_capacity > pool_.capacity()) {
       // Out of room: reclaim abandoned slots in place if there are enough of them; otherwise
       // add an eighth (a geometric step, so appends stay amortised O(1)). Either way the pool

@@ -16,7 +16,7 @@ namespace pebblepack::packing {
 class BlockMinimum {
  public:
   /// Items per block.
-  static constexpr std::uint32_t BLOCK = 32;
+  static constexpr std::uint32_t BLOCK = 16;
 
   /// Item i with key keys[i], for every i.
   explicit BlockMinimum(std::vector<double> keys = {});
