@@ -37,7 +37,9 @@ struct Case {
 
 void run_case(const Case& c, int repeat) {
   const double v = std::numbers::pi / 6.0 * std::pow(c.diameter, 3);
-  const auto n = static_cast<std::size_t>(std::llround(c.packing_fraction * c.container->volume() / v));
+  // N as the config's particles.packing_fraction gives it: rounded down (8421 for the paper).
+  const auto n = static_cast<std::size_t>(
+      std::floor(c.packing_fraction * c.container->volume() / v * (1.0 + 1e-12)));
   packing::JodreyToryParameters parameters;
   parameters.contraction_rate = c.delta;
   parameters.seed = 1;
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
        0.58, 3.5e-4, false},
       {"cylinder R10 H20 mm, STL 128 facets", stl_cylinder, 1.5e-3, 0.58, 3.5e-4, false},
       {"annulus 10-24 mm, H30 mm (target)",
-       std::make_shared<geometry::Annulus>(10e-3, 24e-3, 30e-3), 2e-3, 0.6, 1e-3, true},
+       std::make_shared<geometry::Annulus>(10e-3, 24e-3, 30e-3), 2e-3, 0.59, 1e-3, true},
       {"slab 40x40x12 mm, periodic x y",
        std::make_shared<geometry::Box>(core::Vec3{40e-3, 40e-3, 12e-3},
                                        std::array<bool, 3>{true, true, false}),

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the whole-run benchmarks recorded in docs/performance.md, one case per process so that
 # each peak-memory figure is that case's own. Usage: bench/run_benchmarks.sh [BUILD_DIR]
-# Build first (Release): cmake -S . -B build && cmake --build build -j2 --target bench_pack
+# Build first (Release): cmake -S . -B build && cmake --build build -j2 --target bench_pack bench_containers
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bench="${1:-build}/bench/bench_pack"
@@ -24,3 +24,6 @@ for c in "${cases[@]}"; do
   # shellcheck disable=SC2086
   "$bench" $c
 done
+
+# Rigid containers (the paper's X-ray cylinder, analytic against STL cylinder, annulus, slab).
+"${1:-build}/bench/bench_containers" --repeat 3
