@@ -1,7 +1,11 @@
 // Whole-run benchmark of the Jodrey-Tory engine in a periodic box (never a test).
 //
 //   bench_pack [--mono N DELTA]... [--binary N DELTA RATIO PHI_L]... [--seed S] [--skin F]
-//              [--repeat K]
+//              [--repeat K] [--walled]
+//
+// --walled packs in a walled unit cube instead of the periodic box: wide size ratios need
+// about 10^6 spheres before the largest fit a periodic box (its edge must exceed twice their
+// contact range), while walls allow any N.
 //
 // For each case: iterations, ns per iteration, wall time, peak memory per sphere, final phi.
 // With --repeat K each case runs K times and the line gives the median wall time (this machine's
@@ -17,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/psd/size_distribution.h"
@@ -35,7 +40,7 @@ struct Case {
   double delta;
 };
 
-void run_case(const Case& c, std::uint64_t seed, double skin, int repeat) {
+void run_case(const Case& c, std::uint64_t seed, double skin, int repeat, bool walled) {
   using namespace pebblepack;
   const long rss_before = peak_rss_kib();
   packing::JodreyToryParameters parameters;
@@ -46,7 +51,16 @@ void run_case(const Case& c, std::uint64_t seed, double skin, int repeat) {
   packing::Packing result;
   for (int r = 0; r < repeat; ++r) {
     const auto start = std::chrono::steady_clock::now();
-    packing::JodreyTory engine(geometry::PeriodicBox(), c.diameters, parameters);
+    std::vector<double> diameters = c.diameters;
+    if (walled) {
+      // The largest sphere of diameter 1 fits the unit cube; only the ratios matter.
+      const double largest = *std::max_element(diameters.begin(), diameters.end());
+      for (double& d : diameters) d /= largest;
+    }
+    const geometry::PeriodicBox periodic;
+    const geometry::Box cube({1.0, 1.0, 1.0});
+    packing::JodreyTory engine(walled ? static_cast<const geometry::Container&>(cube) : periodic,
+                               diameters, parameters);
     result = engine.run();
     times.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -72,6 +86,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double skin = 0.0;
   int repeat = 1;
+  bool walled = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--mono" && a + 2 < argc) {
@@ -87,6 +102,8 @@ int main(int argc, char** argv) {
       cases.push_back({"binary ratio " + std::string(argv[a + 3]) + " phiL " + argv[a + 4],
                        pebblepack::psd::binary_diameters(n, ratio, 1.0, phi_l), delta});
       a += 4;
+    } else if (arg == "--walled") {
+      walled = true;
     } else if (arg == "--repeat" && a + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++a]));
     } else if (arg == "--skin" && a + 1 < argc) {
@@ -96,10 +113,10 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_pack [--mono N DELTA]... [--binary N DELTA RATIO PHI_L]... "
-                   "[--seed S] [--skin FRACTION] [--repeat K]\n");
+                   "[--seed S] [--skin FRACTION] [--repeat K] [--walled]\n");
       return 2;
     }
   }
-  for (const Case& c : cases) run_case(c, seed, skin, repeat);
+  for (const Case& c : cases) run_case(c, seed, skin, repeat, walled);
   return 0;
 }

@@ -222,12 +222,34 @@ class JodreyToryState {
     // Everything the loop reads is held in locals, so that its stores cannot force reloads.
     const Sphere& a = spheres_[i];
     const std::uint32_t ref_x = a.ref_x, ref_y = a.ref_y, ref_z = a.ref_z;
-    const Vec3 unit = unit32_;
     const double f_i = a.f;
-    // The largest cutoff (f_J <= 1) rejects most candidates before their spheres are read.
-    const double widest = (f_i + 1.0) * outer_ + skin_;
-    const double widest2 = widest * widest;
     std::uint32_t count = 0;
+    for (std::size_t b = 0; b < grids_.size(); ++b) {
+      // The class's largest cutoff rejects most candidates before their spheres are read.
+      const double widest = (f_i + class_size_factor_[b]) * outer_ + skin_;
+      std::array<std::uint32_t, 3> reach;
+      for (int axis = 0; axis < 3; ++axis) {
+        reach[axis] = static_cast<std::uint32_t>(
+            std::max(1.0, std::ceil(widest / class_cell_width_[b][axis])));
+      }
+      count = gather_from_grid(grids_[b], reach, ref_x, ref_y, ref_z, widest * widest, count);
+    }
+    // The exact cutoff, and i itself (in its own cell) dropped.
+    std::uint32_t kept = 0;
+    for (std::uint32_t c = 0; c < count; ++c) {
+      const std::uint32_t j = candidates_[c];
+      const double cut = (f_i + spheres_[j].f) * outer_ + skin_;
+      if (candidate_d2_[c] < cut * cut && j != i) candidates_[kept++] = j;
+    }
+    return kept;
+  }
+  /// Appends to candidates_ (from `count` on) every entry of `grid` within `reach` cells of
+  /// (ref_x, ref_y, ref_z) whose squared distance is below `widest2`, with that distance;
+  /// returns the new count.
+  std::uint32_t gather_from_grid(const ReferenceGrid& grid, std::array<std::uint32_t, 3> reach,
+                                 std::uint32_t ref_x, std::uint32_t ref_y, std::uint32_t ref_z,
+                                 double widest2, std::uint32_t count) {
+    const Vec3 unit = unit32_;
 #if defined(__SSE2__)
     const __m128i ref_xxyy = _mm_setr_epi32(static_cast<int>(ref_x), static_cast<int>(ref_x),
                                             static_cast<int>(ref_y), static_cast<int>(ref_y));
@@ -237,8 +259,8 @@ class JodreyToryState {
     const __m128d unit_z = _mm_set1_pd(unit.z);
     const __m128d widest2_v = _mm_set1_pd(widest2);
 #endif
-    grid_.for_each_cell_near(ref_x, ref_y, ref_z, [&](const ReferenceEntry* e,
-                                                      const ReferenceEntry* last) {
+    grid.for_each_cell_within(ref_x, ref_y, ref_z, reach, [&](const ReferenceEntry* e,
+                                                               const ReferenceEntry* last) {
       std::uint32_t n = count;
       const std::size_t room = n + static_cast<std::size_t>(last - e);
       if (room > candidates_.size()) {
@@ -284,14 +306,7 @@ class JodreyToryState {
       }
       count = n;
     });
-    // The exact cutoff, and i itself (in its own cell) dropped.
-    std::uint32_t kept = 0;
-    for (std::uint32_t c = 0; c < count; ++c) {
-      const std::uint32_t j = candidates_[c];
-      const double cut = (f_i + spheres_[j].f) * outer_ + skin_;
-      if (candidate_d2_[c] < cut * cut && j != i) candidates_[kept++] = j;
-    }
-    return kept;
+    return count;
   }
   /// Calls f(i, j) once for every pair i > j of spheres within the list cutoff of each other's
   /// reference centres (the initial build).
@@ -320,6 +335,8 @@ class JodreyToryState {
     a.ref_y = static_cast<std::uint32_t>(a.y >> 32);
     a.ref_z = static_cast<std::uint32_t>(a.z >> 32);
   }
+  /// Sorts the spheres into size classes and files each class in its own reference grid.
+  void build_grids(const Vec3& edges);
   /// Rebuilds i's list around its current centre and mends the lists of its old and new
   /// neighbours.
   void rebuild_list(std::uint32_t i);
@@ -352,7 +369,12 @@ class JodreyToryState {
   Vec3 inverse_unit_;  ///< 1 / unit_
   Vec3 unit32_;        ///< engine length of one reference unit, (L or 4 L) / 2^32
   std::vector<Sphere> spheres_;
-  ReferenceGrid grid_;    ///< spheres filed by reference centre
+  /// Spheres filed by reference centre, one grid per size class (DESIGN.md section 4: a small
+  /// sphere never scans the many small spheres of a cell sized for the large ones).
+  std::vector<ReferenceGrid> grids_;
+  std::vector<double> class_size_factor_;  ///< largest f of each size class
+  std::vector<Vec3> class_cell_width_;     ///< cell edges of each class's grid (engine units)
+  std::vector<std::uint8_t> size_class_;   ///< size class of each sphere
   VerletLists lists_;     ///< symmetric: j in list(i) <=> i in list(j)
   BlockMinimum minimum_;  ///< the smallest key: its sphere is one of the worst pair
 
@@ -532,19 +554,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     // Rounding a displacement to whole units moves it by at most half a unit per axis.
     wall_rounding_ = unit_.x + unit_.y + unit_.z;
   }
-  // Cells at least `reach` wide, so the 27 cells around a sphere hold all its candidates.
-  std::array<std::uint32_t, 3> cells;
-  for (int a = 0; a < 3; ++a) {
-    cells[a] = static_cast<std::uint32_t>(std::clamp(std::floor(edges[a] / reach), 1.0, 1024.0));
-  }
-  while (std::uint64_t{cells[0]} * cells[1] * cells[2] > (std::uint64_t{1} << 24)) {
-    for (std::uint32_t& c : cells) c = std::max(1u, c / 2);
-  }
-  {
-    std::vector<ReferenceEntry> entries(n);
-    for (std::uint32_t i = 0; i < n; ++i) entries[i] = reference_entry(i);
-    grid_ = ReferenceGrid(cells, entries, periodic_);
-  }
+  build_grids(edges);
   // The lists are built in two passes, counting first, so that each gets room for its
   // neighbours at the start and an eighth more (most lists shrink as r~_out does; the few that
   // grow move to new room).
@@ -573,6 +583,62 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   candidate_d2_.resize(512);
 }
 
+void JodreyToryState::build_grids(const Vec3& edges) {
+  // Size classes: f in (2^-(c+1), 2^-c] is class c (so a class spans at most a factor 2),
+  // numbered from the largest spheres on; classes without spheres are left out.
+  const std::size_t n = spheres_.size();
+  std::array<int, 64> compact;
+  compact.fill(-1);
+  std::array<double, 64> largest{};
+  std::array<std::size_t, 64> members{};
+  std::vector<std::uint8_t> raw(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = spheres_[i].f;
+    const int c = std::min(63, static_cast<int>(std::floor(-std::log2(f) + 1e-12)));
+    raw[i] = static_cast<std::uint8_t>(std::max(0, c));
+    largest[raw[i]] = std::max(largest[raw[i]], f);
+    ++members[raw[i]];
+  }
+  class_size_factor_.clear();
+  std::vector<std::size_t> class_members;
+  for (int c = 0; c < 64; ++c) {
+    if (members[c] == 0) continue;
+    compact[c] = static_cast<int>(class_size_factor_.size());
+    class_size_factor_.push_back(largest[c]);
+    class_members.push_back(members[c]);
+  }
+  size_class_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) size_class_[i] = static_cast<std::uint8_t>(compact[raw[i]]);
+
+  // Each class's cells are at least its own pairs' reach wide, so that the 27 cells around a
+  // sphere of the class hold all its candidates of the class; other classes' candidates are
+  // found within as many cells as their cutoff needs. The number of cells is kept below twice
+  // the class's spheres (and 2^24), so that sparse classes do not cost memory.
+  grids_.clear();
+  class_cell_width_.clear();
+  for (std::size_t b = 0; b < class_size_factor_.size(); ++b) {
+    const double reach = 2.0 * class_size_factor_[b] * initial_outer_ + skin_;
+    std::array<std::uint32_t, 3> cells;
+    for (int a = 0; a < 3; ++a) {
+      cells[a] = static_cast<std::uint32_t>(std::clamp(std::floor(edges[a] / reach), 1.0, 1024.0));
+    }
+    const std::uint64_t limit =
+        std::min<std::uint64_t>(std::uint64_t{1} << 24, std::max<std::uint64_t>(27, 2 * class_members[b]));
+    while (std::uint64_t{cells[0]} * cells[1] * cells[2] > limit) {
+      // Coarsen the axis with the most cells.
+      std::uint32_t& c = *std::max_element(cells.begin(), cells.end());
+      c = std::max(1u, c - std::max(1u, c / 8));
+    }
+    std::vector<ReferenceEntry> entries;
+    entries.reserve(class_members[b]);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (size_class_[i] == b) entries.push_back(reference_entry(i));
+    }
+    grids_.emplace_back(cells, entries, periodic_);
+    class_cell_width_.push_back({edges.x / cells[0], edges.y / cells[1], edges.z / cells[2]});
+  }
+}
+
 void JodreyToryState::rebuild_list(std::uint32_t i) {
   Sphere* spheres = spheres_.data();
   if (++list_tag_ == 0xffffffffu) {
@@ -583,9 +649,10 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
   for (const std::uint32_t* k = lists_.begin(i); k != lists_.end(i); ++k) {
     spheres[*k].mark = old_tag;
   }
-  const std::uint32_t old_cell = grid_.cell_of(reference_entry(i));
+  ReferenceGrid& grid = grids_[size_class_[i]];
+  const std::uint32_t old_cell = grid.cell_of(reference_entry(i));
   set_reference(spheres[i]);
-  grid_.move(old_cell, reference_entry(i));
+  grid.move(old_cell, reference_entry(i));
 
   // New neighbours join both lists; old ones found again are only unmarked.
   const std::uint32_t count = gather_neighbours_of_reference(i);
@@ -839,7 +906,7 @@ Packing JodreyToryState::finish() {
   }
   best_centres_ = {};
   lists_ = VerletLists(0, 1);
-  grid_ = ReferenceGrid();
+  grids_ = {};
   const std::size_t n = spheres_.size();
   const core::Aabb bounds = container_->bounding_box();
   const Vec3 edges = bounds.extent();

@@ -85,34 +85,46 @@ class ReferenceGrid {
   /// an axis (a whole cell at a time, so that the caller's loop over it can be branch-free).
   template <class F>
   void for_each_cell_near(std::uint32_t x, std::uint32_t y, std::uint32_t z, F&& f) const {
+    for_each_cell_within(x, y, z, {1, 1, 1}, f);
+  }
+
+  /// As for_each_cell_near for the block of cells within `reach[a]` (>= 1) cells of the cell of
+  /// (x, y, z) along each axis a: the (2 reach + 1)^3 cells around it, clipped at walls, wrapped
+  /// along periodic axes, each cell once; in ascending order along each axis from the lowest.
+  template <class F>
+  void for_each_cell_within(std::uint32_t x, std::uint32_t y, std::uint32_t z,
+                            std::array<std::uint32_t, 3> reach, F&& f) const {
     const std::array<std::uint32_t, 3> c = {axis_cell(x, 0), axis_cell(y, 1), axis_cell(z, 2)};
-    std::array<std::array<std::uint32_t, 3>, 3> axis_cells;
-    std::array<int, 3> axis_count;
+    std::array<std::uint32_t, 3> first;  // lowest cell, before wrapping (may be "negative")
+    std::array<std::uint32_t, 3> count;
     for (int a = 0; a < 3; ++a) {
       const std::uint32_t n = cells_[a];
-      if (n < 3) {
-        for (std::uint32_t v = 0; v < n; ++v) axis_cells[a][v] = v;
-        axis_count[a] = static_cast<int>(n);
-      } else if (!periodic_[a]) {
-        const std::uint32_t first = c[a] == 0 ? 0 : c[a] - 1;
-        const std::uint32_t last = c[a] + 1 == n ? c[a] : c[a] + 1;
-        axis_count[a] = 0;
-        for (std::uint32_t v = first; v <= last; ++v) axis_cells[a][axis_count[a]++] = v;
+      if (periodic_[a] && 2 * std::uint64_t{reach[a]} + 1 >= n) {
+        first[a] = 0;  // the block wraps onto itself: every cell once
+        count[a] = n;
+      } else if (periodic_[a]) {
+        first[a] = c[a] >= reach[a] ? c[a] - reach[a] : c[a] + n - reach[a];
+        count[a] = 2 * reach[a] + 1;
       } else {
-        axis_cells[a] = {c[a] == 0 ? n - 1 : c[a] - 1, c[a], c[a] + 1 == n ? 0 : c[a] + 1};
-        axis_count[a] = 3;
+        first[a] = c[a] >= reach[a] ? c[a] - reach[a] : 0;
+        count[a] = std::min(c[a] + reach[a], n - 1) - first[a] + 1;
       }
     }
-    for (int iz = 0; iz < axis_count[2]; ++iz) {
-      for (int iy = 0; iy < axis_count[1]; ++iy) {
-        const std::uint32_t row = (axis_cells[2][iz] * cells_[1] + axis_cells[1][iy]) * cells_[0];
-        for (int ix = 0; ix < axis_count[0]; ++ix) {
-          const std::uint32_t cell = row + axis_cells[0][ix];
+    const auto wrap = [](std::uint32_t v, std::uint32_t n) { return v >= n ? v - n : v; };
+    for (std::uint32_t iz = 0; iz < count[2]; ++iz) {
+      const std::uint32_t cz = wrap(first[2] + iz, cells_[2]);
+      for (std::uint32_t iy = 0; iy < count[1]; ++iy) {
+        const std::uint32_t row = (cz * cells_[1] + wrap(first[1] + iy, cells_[1])) * cells_[0];
+        for (std::uint32_t ix = 0; ix < count[0]; ++ix) {
+          const std::uint32_t cell = row + wrap(first[0] + ix, cells_[0]);
           f(lists_.begin(cell), lists_.end(cell));
         }
       }
     }
   }
+
+  /// Number of cells along each axis.
+  const std::array<std::uint32_t, 3>& cells() const { return cells_; }
 
  private:
   /// The cell along axis a of coordinate v.
