@@ -32,6 +32,10 @@ add_library(pebblepack
   src/geometry/triangle_bvh.cpp
   src/geometry/triangle_mesh.cpp
   src/psd/size_distribution.cpp
+  src/psd/discrete_distribution.cpp
+  src/psd/continuous_distribution.cpp
+  src/psd/sieve_distribution.cpp
+  src/psd/distribution_summary.cpp
   src/grid/cell_grid.cpp
   src/grid/verlet_lists.cpp
   src/packing/indexed_heap.cpp
@@ -55,6 +59,7 @@ add_library(pebblepack_io
   src/io/packing_csv.cpp
   src/io/summary_json.cpp
   src/io/diameters_file.cpp
+  src/io/sieve_table.cpp
   src/io/atomic_file.cpp
   src/io/stl_reader.cpp
 )

@@ -16,6 +16,8 @@
 #include "pebblepack/geometry/sphere.h"
 #include "pebblepack/geometry/triangle_mesh.h"
 #include "pebblepack/io/atomic_file.h"
+#include "pebblepack/psd/distribution_summary.h"
+#include "pebblepack/psd/size_distribution.h"
 
 namespace pebblepack::io {
 
@@ -201,6 +203,94 @@ void write_container(JsonWriter& json, const ContainerConfig& config,
   json.end_object();
 }
 
+/// inputs.size_distribution: the kind, the count and the parameters as given.
+void write_size_distribution(JsonWriter& json, const PackConfig& config) {
+  const SizeDistributionConfig& psd = config.size_distribution;
+  json.key("size_distribution");
+  json.begin_object();
+  json.member("kind", psd.kind);
+  if (psd.kind == "file") json.member("file", psd.file.string());
+  json.member("count", static_cast<std::uint64_t>(psd.count));
+  if (!psd.diameters.empty()) {
+    json.member("diameters", psd.diameters);
+    json.member("counts", psd.counts);
+    json.member("volume_fractions", psd.volume_fractions);
+  } else if (!config.diameters.empty()) {
+    const auto [lo, hi] = std::minmax_element(config.diameters.begin(), config.diameters.end());
+    json.member("min_diameter", *lo);
+    json.member("max_diameter", *hi);
+  }
+  if (!psd.requested_volume_fractions.empty()) {
+    json.member("requested_volume_fractions", psd.requested_volume_fractions);
+  }
+  if (!psd.requested_number_fractions.empty()) {
+    json.member("requested_number_fractions", psd.requested_number_fractions);
+  }
+  if (psd.kind == "binary") {
+    json.member("size_ratio", psd.size_ratio);
+    json.member("large_volume_fraction", psd.requested_volume_fractions.at(0));
+  }
+  if (psd.kind == "uniform" || psd.kind == "normal" || psd.kind == "lognormal") {
+    json.key("parameters");
+    json.begin_object();
+    if (psd.kind != "uniform") {
+      json.member("mean_diameter", psd.mean_diameter);
+      json.member("std_diameter", psd.std_diameter);
+    }
+    json.member("min_diameter", psd.min_diameter);
+    if (std::isfinite(psd.max_diameter)) json.member("max_diameter", psd.max_diameter);
+    json.end_object();
+  }
+  if (psd.kind == "sieve") {
+    json.member("sieve_file", psd.file.string());
+    json.member("sieve_diameters", psd.sieve_diameters);
+    json.member("sieve_fraction_passing", psd.sieve_fraction_passing);
+  }
+  if (psd.mean_volume > 0.0) json.member("mean_sphere_volume", psd.mean_volume);
+  if (psd.requested_packing_fraction > 0.0) {
+    json.member("requested_packing_fraction", psd.requested_packing_fraction);
+  }
+  json.end_object();
+}
+
+/// realised_size_distribution: figures of the diameters as written to the packing (after the
+/// diameter scale of a fixed container): number-weighted mean, min, max; d10, d50, d90 by volume;
+/// per size class the volume fractions; for a sieve the mass passing at the table's diameters
+/// (times the diameter scale).
+void write_realised_size_distribution(JsonWriter& json, const PackConfig& config,
+                                      const packing::Packing& packing) {
+  if (packing.radii.empty()) return;
+  const SizeDistributionConfig& sizes = config.size_distribution;
+  std::vector<double> diameters(packing.radii.size());
+  for (std::size_t i = 0; i < diameters.size(); ++i) diameters[i] = 2.0 * packing.radii[i];
+  const psd::DistributionSummary s = psd::summarise(diameters);
+  json.key("realised_size_distribution");
+  json.begin_object();
+  json.member("mean_diameter", s.mean_diameter);
+  json.member("min_diameter", s.min_diameter);
+  json.member("max_diameter", s.max_diameter);
+  json.member("d10", s.d10);
+  json.member("d50", s.d50);
+  json.member("d90", s.d90);
+  if (!sizes.diameters.empty()) {
+    std::vector<double> classes = sizes.diameters;
+    for (double& d : classes) d *= packing.diameter_scale;
+    json.member("diameters", classes);
+    json.member("volume_fractions", psd::class_volume_fractions(diameters, classes));
+  }
+  if (!sizes.sieve_diameters.empty()) {
+    std::vector<double> sieves = sizes.sieve_diameters;
+    std::vector<double> passing;
+    for (double& d : sieves) {
+      d *= packing.diameter_scale;
+      passing.push_back(1.0 - psd::volume_fraction_at_least(diameters, d));
+    }
+    json.member("sieve_diameters", sieves);
+    json.member("fraction_passing", passing);
+  }
+  json.end_object();
+}
+
 double max_of(const std::vector<double>& xs) {
   return xs.empty() ? 0.0 : *std::max_element(xs.begin(), xs.end());
 }
@@ -247,7 +337,6 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   const auto edges = [&]() {
     return std::vector<double>{packing.box_edges.x, packing.box_edges.y, packing.box_edges.z};
   };
-  const SizeDistributionConfig& psd = config.size_distribution;
 
   JsonWriter json;
   json.begin_object();
@@ -261,27 +350,7 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   for (const std::string& o : config.overrides) json.value(o);
   json.end_array();
   write_container(json, config.container, packing);
-  json.key("size_distribution");
-  json.begin_object();
-  json.member("kind", psd.kind);
-  if (psd.kind == "file") json.member("file", psd.file.string());
-  json.member("count", static_cast<std::uint64_t>(psd.count));
-  if (!psd.diameters.empty()) {
-    json.member("diameters", psd.diameters);
-    json.member("counts", psd.counts);
-    json.member("volume_fractions", psd.volume_fractions);
-  } else if (!config.diameters.empty()) {
-    const auto [lo, hi] = std::minmax_element(config.diameters.begin(), config.diameters.end());
-    json.member("min_diameter", *lo);
-    json.member("max_diameter", *hi);
-  }
-  if (!psd.requested_volume_fractions.empty()) {
-    json.member("requested_volume_fractions", psd.requested_volume_fractions);
-  }
-  if (psd.requested_packing_fraction > 0.0) {
-    json.member("requested_packing_fraction", psd.requested_packing_fraction);
-  }
-  json.end_object();
+  write_size_distribution(json, config);
   json.member("contraction_rate", config.jodrey_tory.contraction_rate);
   json.member("move_exponent", static_cast<std::uint64_t>(config.jodrey_tory.move_exponent));
   json.member("seed", static_cast<std::uint64_t>(config.jodrey_tory.seed));
@@ -309,6 +378,7 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   json.member("max_relative_overlap", packing.max_relative_overlap);
   json.member("container_volume", packing.container_volume);
   json.member("box_edges", edges());
+  write_realised_size_distribution(json, config, packing);
   json.end_object();
 
   const std::string text = json.finish();

@@ -26,8 +26,8 @@ std::vector<double> equal_diameters(std::size_t count, double diameter) {
   return std::vector<double>(count, diameter);
 }
 
-std::vector<double> binary_diameters(std::size_t count, double large_diameter,
-                                     double small_diameter, double large_volume_fraction) {
+std::size_t binary_large_count(std::size_t count, double large_diameter, double small_diameter,
+                               double large_volume_fraction) {
   require_count(count);
   require_diameter(large_diameter, "large diameter");
   require_diameter(small_diameter, "small diameter");
@@ -47,8 +47,13 @@ std::vector<double> binary_diameters(std::size_t count, double large_diameter,
   };
   const auto below = std::min(count, static_cast<std::size_t>(std::floor(exact)));
   const std::size_t above = std::min(count, below + 1);
+  return std::abs(share(above) - phi) < std::abs(share(below) - phi) ? above : below;
+}
+
+std::vector<double> binary_diameters(std::size_t count, double large_diameter,
+                                     double small_diameter, double large_volume_fraction) {
   const std::size_t large_count =
-      std::abs(share(above) - phi) < std::abs(share(below) - phi) ? above : below;
+      binary_large_count(count, large_diameter, small_diameter, large_volume_fraction);
   std::vector<double> diameters(count, small_diameter);
   for (std::size_t i = 0; i < large_count; ++i) diameters[i] = large_diameter;
   return diameters;

@@ -1,4 +1,8 @@
 pebblepack_add_test(test_core SOURCES test_random.cpp test_periodic_box.cpp test_size_distribution.cpp)
+pebblepack_add_test(test_psd
+  SOURCES test_discrete_distribution.cpp test_continuous_distribution.cpp
+          test_sieve_distribution.cpp test_distribution_summary.cpp
+  LIBS GTest::gmock)
 pebblepack_add_test(test_grid SOURCES test_cell_grid.cpp)
 pebblepack_add_test(test_containers SOURCES test_containers.cpp)
 pebblepack_add_test(test_triangle_mesh SOURCES test_triangle_mesh.cpp)

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -22,15 +24,39 @@ struct ContainerConfig {
   double scale = 1.0;          ///< mesh: container.scale, applied to the file's coordinates
 };
 
+/// The random stream (core::make_random_engine(seed, stream)) from which the diameters of a
+/// sampled distribution (uniform, normal, lognormal, sieve) are drawn with jodrey_tory.seed: a
+/// stream of its own, so that the diameters do not depend on the start positions (stream 0).
+constexpr std::uint64_t SIZE_DISTRIBUTION_STREAM = 0x707364;  // "psd" in ASCII
+
 /// The `[particles]` section as understood, echoed to summary.json.
 struct SizeDistributionConfig {
-  std::string kind;                      ///< "mono", "binary" or "file"
-  std::size_t count = 0;                 ///< number of spheres N
-  std::vector<double> diameters;         ///< distinct diameters, largest first (see `kind`)
+  /// particles.distribution: "mono", "binary", "discrete", "uniform", "normal", "lognormal",
+  /// "sieve" or "file"
+  std::string kind;
+  std::size_t count = 0;  ///< number of spheres N
+  /// Size classes (mono, binary, discrete; file with few distinct diameters): the distinct
+  /// diameters, largest first.
+  std::vector<double> diameters;
   std::vector<std::size_t> counts;       ///< number of spheres of each of `diameters`
-  std::vector<double> volume_fractions;  ///< realised share of the sphere volume
-  std::vector<double> requested_volume_fractions;  ///< binary: the fractions asked for
-  std::filesystem::path file;                      ///< kind "file": the diameters file as resolved
+  std::vector<double> volume_fractions;  ///< realised share of the sphere volume of each class
+  /// binary, discrete by volume: the volume fractions asked for, aligned with `diameters`.
+  std::vector<double> requested_volume_fractions;
+  /// discrete by number: the number fractions asked for, aligned with `diameters`.
+  std::vector<double> requested_number_fractions;
+  double size_ratio = 0.0;    ///< binary: r_L / r_S = d_large / d_small
+  double min_diameter = 0.0;  ///< uniform, normal, lognormal: lower bound (0: none)
+  /// uniform, normal, lognormal: upper bound (infinity: none)
+  double max_diameter = std::numeric_limits<double>::infinity();
+  double mean_diameter = 0.0;  ///< normal, lognormal: particles.mean_diameter (before truncation)
+  double std_diameter = 0.0;   ///< normal, lognormal: particles.std_diameter (before truncation)
+  std::vector<double> sieve_diameters;         ///< sieve: the table's diameters
+  std::vector<double> sieve_fraction_passing;  ///< sieve: the table's mass fraction passing
+  /// kind "file": the diameters file as resolved; kind "sieve": the sieve table as resolved.
+  std::filesystem::path file;
+  /// Mean sphere volume of the distribution asked for (0 for "file"); gives N from
+  /// particles.packing_fraction.
+  double mean_volume = 0.0;
   /// particles.packing_fraction when N was derived from it (0 otherwise).
   double requested_packing_fraction = 0.0;
 };
@@ -48,9 +74,12 @@ struct PackConfig {
 
 /// Reads the TOML file `path`, applies `overrides` (each "section.key=value", the value parsed
 /// as a TOML value or else taken as a string), validates everything and builds the container
-/// (reading its STL file for a mesh). Relative paths inside the file (particles.diameters_file,
-/// container.file) are taken relative to the file's folder. With particles.packing_fraction,
-/// N = floor(phi V / mean sphere volume) (to a relative 1e-12).
+/// (reading its STL file for a mesh) and the diameters (sampled distributions from
+/// jodrey_tory.seed on SIZE_DISTRIBUTION_STREAM). Relative paths inside the file
+/// (particles.diameters_file, particles.sieve_file, container.file) are taken relative to the
+/// file's folder. With particles.packing_fraction, N = floor(phi V / mean sphere volume) (to a
+/// relative 1e-12). A count whose engine would need more than the machine's physical memory is
+/// refused.
 /// Throws std::invalid_argument naming the file, key, rule and offending value.
 PackConfig read_pack_config(const std::filesystem::path& path,
                             const std::vector<std::string>& overrides = {});

@@ -13,7 +13,9 @@ namespace pebblepack::io {
 /// Writes summary.json (DESIGN.md section 2) for a finished run of `config`: version, inputs
 /// (container shape, keys and volume; size distribution; algorithm parameters and target), N,
 /// final packing fraction, radius scales, iterations, `wall_seconds`, status, target, diameter
-/// scale with the requested and realised largest diameters, and box edges.
+/// scale with the requested and realised largest diameters, box edges, and
+/// realised_size_distribution (mean, min, max, d10/d50/d90 by volume, per-class volume fractions,
+/// a sieve's realised fraction passing) of the diameters written (docs/size_distributions.md).
 /// Numbers have 17 significant digits; a non-finite number throws std::domain_error.
 void write_summary_json(std::ostream& out, const PackConfig& config,
                         const packing::Packing& packing, double wall_seconds);

@@ -8,6 +8,12 @@ namespace pebblepack::psd {
 /// `count` equal diameters `diameter` (> 0).
 std::vector<double> equal_diameters(std::size_t count, double diameter);
 
+/// Number of large spheres N_L in a binary mixture of `count` spheres whose share of the sphere
+/// volume is as close to `large_volume_fraction` as whole spheres allow (the rule of
+/// binary_diameters). Validates as binary_diameters does.
+std::size_t binary_large_count(std::size_t count, double large_diameter, double small_diameter,
+                               double large_volume_fraction);
+
 /// A binary mixture of `count` spheres: large spheres of `large_diameter` and small spheres of
 /// `small_diameter`, with the number of large spheres N_L chosen so that their share of the total
 /// sphere volume is as close to `large_volume_fraction` (phi_L of the paper) as whole spheres

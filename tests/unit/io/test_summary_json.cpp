@@ -344,5 +344,66 @@ endsolid c
   }
 }
 
+TEST(SummaryJson, RealisedSizeDistributionOfTheWrittenDiameters) {
+  if (!std::filesystem::exists(PYTHON)) GTEST_SKIP() << PYTHON << " not installed";
+  test::TempDir dir;
+  // 100 spheres: 10 of d = 3 mm (volume share 270 / 360 = 0.75) and 90 of 1 mm, at the diameter
+  // scale 2 (as a fixed container may give): realised classes 6 and 2 mm. By volume the small
+  // spheres fill P = 0 .. 0.25, so d10 = 2 mm; d50 and d90 lie in the large class, 6 mm.
+  packing::Packing p = fake_packing();
+  for (std::size_t i = 0; i < 100; ++i) p.radii[i] = i < 10 ? 3e-3 : 1e-3;
+  p.diameter_scale = 2.0;
+  const auto file = dir / "summary.json";
+  write_summary_json(file, binary_config(), p, 1.0);
+  EXPECT_TRUE(python_check(file, R"(
+r = d['realised_size_distribution']
+assert r['diameters'] == [6e-3, 2e-3], r
+assert abs(r['volume_fractions'][0] - 0.75) < 1e-12 and abs(r['volume_fractions'][1] - 0.25) < 1e-12
+assert r['d10'] == 2e-3 and r['d50'] == 6e-3 and r['d90'] == 6e-3, r
+assert r['min_diameter'] == 2e-3 and r['max_diameter'] == 6e-3
+assert abs(r['mean_diameter'] - (10 * 6e-3 + 90 * 2e-3) / 100) < 1e-15
+s = d['inputs']['size_distribution']
+assert s['size_ratio'] == 3 and s['large_volume_fraction'] == 0.7, s
+)"));
+}
+
+TEST(SummaryJson, EchoesContinuousAndSieveParameters) {
+  if (!std::filesystem::exists(PYTHON)) GTEST_SKIP() << PYTHON << " not installed";
+  test::TempDir dir;
+  dir.write("s.csv", "diameter,fraction_passing\n1e-3,0\n2e-3,0.5\n3e-3,1\n");
+  const auto normal = dir.write("n.toml",
+                                "[container]\nshape = \"periodic_box\"\n[particles]\ncount = 100\n"
+                                "distribution = \"normal\"\nmean_diameter = 1e-3\n"
+                                "std_diameter = 1e-4\n");
+  const auto sieve = dir.write("s.toml",
+                               "[container]\nshape = \"periodic_box\"\n[particles]\ncount = 100\n"
+                               "distribution = \"sieve\"\nsieve_file = \"s.csv\"\n");
+  const auto write = [&](const std::filesystem::path& config, const std::string& name) {
+    const PackConfig c = read_pack_config(config);
+    packing::Packing p = fake_packing();
+    for (std::size_t i = 0; i < 100; ++i) p.radii[i] = c.diameters[i] / 2;
+    write_summary_json(dir / name, c, p, 1.0);
+    return dir / name;
+  };
+  EXPECT_TRUE(python_check(write(normal, "n.json"), R"(
+s = d['inputs']['size_distribution']
+assert s['kind'] == 'normal' and s['count'] == 100
+assert s['parameters'] == {'mean_diameter': 1e-3, 'std_diameter': 1e-4, 'min_diameter': 0}, s
+assert s['mean_sphere_volume'] > 0
+r = d['realised_size_distribution']
+assert r['d10'] < r['d50'] < r['d90'] and abs(r['mean_diameter'] - 1e-3) < 2e-5, r
+assert 'diameters' not in r
+)"));
+  EXPECT_TRUE(python_check(write(sieve, "s.json"), R"(
+s = d['inputs']['size_distribution']
+assert s['kind'] == 'sieve' and s['sieve_file'].endswith('s.csv')
+assert s['sieve_diameters'] == [1e-3, 2e-3, 3e-3] and s['sieve_fraction_passing'] == [0, 0.5, 1]
+r = d['realised_size_distribution']
+assert r['sieve_diameters'] == [1e-3, 2e-3, 3e-3]
+f = r['fraction_passing']
+assert f[0] == 0 and f[2] == 1 and abs(f[1] - 0.5) < 0.03, f
+)"));
+}
+
 }  // namespace
 }  // namespace pebblepack::io
