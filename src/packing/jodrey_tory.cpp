@@ -223,23 +223,26 @@ class JodreyToryState {
     const Sphere& a = spheres_[i];
     const std::uint32_t ref_x = a.ref_x, ref_y = a.ref_y, ref_z = a.ref_z;
     const double f_i = a.f;
-    std::uint32_t count = 0;
+    const double budget_i = class_drift_budget_[size_class_[i]];
+    std::uint32_t kept = 0;
     for (std::size_t b = 0; b < grids_.size(); ++b) {
-      // The class's largest cutoff rejects most candidates before their spheres are read.
-      const double widest = (f_i + class_size_factor_[b]) * outer_ + skin_;
+      // The skin of a pair is the sum of its two classes' drift budgets. The class's largest
+      // cutoff rejects most candidates before their spheres are read.
+      const double skin = budget_i + class_drift_budget_[b];
+      const double widest = (f_i + class_size_factor_[b]) * outer_ + skin;
       std::array<std::uint32_t, 3> reach;
       for (int axis = 0; axis < 3; ++axis) {
         reach[axis] = static_cast<std::uint32_t>(
             std::max(1.0, std::ceil(widest / class_cell_width_[b][axis])));
       }
-      count = gather_from_grid(grids_[b], reach, ref_x, ref_y, ref_z, widest * widest, count);
-    }
-    // The exact cutoff, and i itself (in its own cell) dropped.
-    std::uint32_t kept = 0;
-    for (std::uint32_t c = 0; c < count; ++c) {
-      const std::uint32_t j = candidates_[c];
-      const double cut = (f_i + spheres_[j].f) * outer_ + skin_;
-      if (candidate_d2_[c] < cut * cut && j != i) candidates_[kept++] = j;
+      const std::uint32_t count =
+          gather_from_grid(grids_[b], reach, ref_x, ref_y, ref_z, widest * widest, kept);
+      // The exact cutoff, and i itself (in its own cell) dropped.
+      for (std::uint32_t c = kept; c < count; ++c) {
+        const std::uint32_t j = candidates_[c];
+        const double cut = (f_i + spheres_[j].f) * outer_ + skin;
+        if (candidate_d2_[c] < cut * cut && j != i) candidates_[kept++] = j;
+      }
     }
     return kept;
   }
@@ -335,6 +338,15 @@ class JodreyToryState {
     a.ref_y = static_cast<std::uint32_t>(a.y >> 32);
     a.ref_z = static_cast<std::uint32_t>(a.z >> 32);
   }
+  /// The drift budget of a size class whose largest size factor is f: verlet_skin start radii
+  /// times sqrt(f * mean f). Equal spheres get verlet_skin r~_out(0) (a pair skin of twice
+  /// that); in a mixture, large spheres, whose rebuilds scan many small spheres, get more room
+  /// and rebuild less often, small spheres less room and shorter lists (the geometric mean of
+  /// the two measured best, by instruction count, for size ratios 3 and 7).
+  double drift_budget(double f) const {
+    return std::min(parameters_.verlet_skin * initial_outer_ * std::sqrt(f * mean_size_factor_),
+                    largest_budget_);
+  }
   /// Sorts the spheres into size classes and files each class in its own reference grid.
   void build_grids(const Vec3& edges);
   /// Rebuilds i's list around its current centre and mends the lists of its old and new
@@ -403,8 +415,13 @@ class JodreyToryState {
   double best_inner_ = 0.0;
   std::uint64_t best_iteration_ = 0;
   std::vector<std::array<std::uint64_t, 3>> best_centres_;
-  double skin_ = 0.0;
-  double half_skin2_ = 0.0;
+  /// Per size class: how far a sphere may drift from its reference centre before its list is
+  /// rebuilt (and its square); a pair's list cutoff is its contact distance plus the two
+  /// budgets, so no pair can come within contact unseen.
+  std::vector<double> class_drift_budget_;
+  double mean_size_factor_ = 1.0;  ///< mean f over the spheres
+  double largest_budget_ = INFINITE;  ///< periodic axes: the cap that keeps images unique
+  std::vector<double> class_drift_budget2_;
   double initial_nominal_ = 1.0;
   std::uint64_t iterations_ = 0;
 };
@@ -470,8 +487,6 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
   outer_ = initial_outer_;
   base_step_ = parameters_.contraction_rate / static_cast<double>(n);
-  skin_ = parameters_.verlet_skin * 2.0 * initial_outer_ * (sum_f / static_cast<double>(n));
-  half_skin2_ = 0.25 * skin_ * skin_;
   if (parameters_.target_packing_fraction > 0.0) {
     target_ = std::cbrt(parameters_.target_packing_fraction / volume_factor_);
     if (target_ > initial_outer_) {
@@ -484,8 +499,17 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   }
 
   // The minimum image must be unique for every pair in reach.
-  const double reach = 2.0 * initial_outer_ + skin_;  // largest pair cutoff (f_max = 1)
+  // Largest pair cutoff: two spheres of f = 1 and their drift budgets (see build_grids).
+  // The largest pair cutoff (two spheres of f = 1 with the smallest drift budget that works,
+  // that of the mean size) must stay below half of every period; larger budgets are capped to
+  // fit.
+  mean_size_factor_ = sum_f / static_cast<double>(n);
+  const double least_budget = parameters_.verlet_skin * initial_outer_ * mean_size_factor_;
+  const double reach = 2.0 * (initial_outer_ + least_budget);
   for (int a = 0; a < 3; ++a) {
+    if (periodic_[a]) {
+      largest_budget_ = std::min(largest_budget_, 0.5 * (0.5 * edges[a] - 2.0 * initial_outer_));
+    }
     if (periodic_[a] && reach >= 0.5 * edges[a]) {
       throw std::invalid_argument(fmt::format(
           "JodreyTory: too few spheres for a periodic {} axis: the largest spheres' contact range "
@@ -614,10 +638,18 @@ void JodreyToryState::build_grids(const Vec3& edges) {
   // sphere of the class hold all its candidates of the class; other classes' candidates are
   // found within as many cells as their cutoff needs. The number of cells is kept below twice
   // the class's spheres (and 2^24), so that sparse classes do not cost memory.
+  // Drift budgets (see drift_budget).
+  class_drift_budget_.clear();
+  class_drift_budget2_.clear();
+  for (const double f : class_size_factor_) {
+    const double budget = drift_budget(f);
+    class_drift_budget_.push_back(budget);
+    class_drift_budget2_.push_back(budget * budget);
+  }
   grids_.clear();
   class_cell_width_.clear();
   for (std::size_t b = 0; b < class_size_factor_.size(); ++b) {
-    const double reach = 2.0 * class_size_factor_[b] * initial_outer_ + skin_;
+    const double reach = 2.0 * (class_size_factor_[b] * initial_outer_ + class_drift_budget_[b]);
     std::array<std::uint32_t, 3> cells;
     for (int a = 0; a < 3; ++a) {
       cells[a] = static_cast<std::uint32_t>(std::clamp(std::floor(edges[a] / reach), 1.0, 1024.0));
@@ -807,8 +839,8 @@ bool JodreyToryState::step() {
   }
 
   // 4. r~_in incrementally: only the moved spheres and their neighbours change.
-  if (drift2(a) > half_skin2_) rebuild_list(i);
-  if (drift2(b) > half_skin2_) rebuild_list(j);
+  if (drift2(a) > class_drift_budget2_[size_class_[i]]) rebuild_list(i);
+  if (drift2(b) > class_drift_budget2_[size_class_[j]]) rebuild_list(j);
   refresh_moved(i, j);
   refresh_moved(j, i);
   for (const std::uint32_t k : to_rescan_) rescan(k);
