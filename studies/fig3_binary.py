@@ -55,11 +55,15 @@ def run_one(pebblepack, out, count, delta, label, ratio, phi_large, seed):
         result = subprocess.run([str(pebblepack), "pack", str(config), "-o", str(run_dir), "-q"],
                                 capture_output=True, text=True)
         if result.returncode != 0:
-            raise RuntimeError(f"{name}: exit {result.returncode}: {result.stderr.strip()}")
+            # Recorded, not fatal: e.g. too few large spheres for the periodic box at low phi_L
+            # and a wide ratio.
+            return {"ratio": label, "phi_large": phi_large, "seed": seed, "N": count,
+                    "phi": math.nan, "iterations": 0, "seconds": 0.0,
+                    "status": result.stderr.strip().replace("\n", " ")}
     s = json.loads(summary.read_text())
     return {"ratio": label, "phi_large": phi_large, "seed": seed, "N": s["N"],
             "phi": s["packing_fraction"], "iterations": s["iterations"],
-            "seconds": s["wall_seconds"]}
+            "seconds": s["wall_seconds"], "status": s["status"]}
 
 
 def main():
@@ -94,7 +98,10 @@ def main():
     points = []
     for label, _ in RATIOS:
         for phi_large in LARGE_FRACTIONS:
-            phis = [r["phi"] for r in rows if r["ratio"] == label and r["phi_large"] == phi_large]
+            phis = [r["phi"] for r in rows if r["ratio"] == label and r["phi_large"] == phi_large
+                    and not math.isnan(r["phi"])]
+            if not phis:
+                continue
             sd = statistics.stdev(phis) if len(phis) > 1 else 0.0
             points.append({"ratio": label, "phi_large": phi_large, "samples": len(phis),
                            "phi_mean": statistics.fmean(phis), "phi_std": sd,

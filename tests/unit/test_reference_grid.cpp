@@ -159,6 +159,52 @@ TEST(ReferenceGrid, WalledAxesFindEveryNeighbourOnceAndNeverWrap) {
   }
 }
 
+TEST(ReferenceGrid, WiderBlocksFindEveryEntryWithinTheirReachOnce) {
+  // The engine's queries across size classes: reach[a] cells along each axis, wrapping along
+  // periodic axes (each cell once when the block wraps onto itself), clipped at walls.
+  for (const std::array<bool, 3> periodic :
+       {std::array<bool, 3>{true, true, true}, {false, true, false}}) {
+    for (const std::array<std::uint32_t, 3> reach :
+         {std::array<std::uint32_t, 3>{2, 3, 1}, {4, 4, 4}, {1, 6, 2}}) {
+      const std::array<std::uint32_t, 3> cells = {9, 8, 7};
+      RandomEngine engine = make_random_engine(13, reach[0] * 100 + reach[1] * 10 + reach[2]);
+      std::vector<ReferenceEntry> entries;
+      for (std::uint32_t i = 0; i < 800; ++i) {
+        entries.push_back(random_mixed_entry(engine, i, periodic));
+      }
+      const ReferenceGrid grid(cells, entries, periodic);
+      for (int q = 0; q < 30; ++q) {
+        const ReferenceEntry query = random_mixed_entry(engine, 0, periodic);
+        std::map<std::uint32_t, int> seen;
+        grid.for_each_cell_within(query.x, query.y, query.z, reach,
+                                  [&](const ReferenceEntry* e, const ReferenceEntry* last) {
+                                    for (; e != last; ++e) ++seen[e->item];
+                                  });
+        for (const auto& [item, count] : seen) EXPECT_EQ(count, 1) << "item " << item;
+        const std::array<std::uint32_t, 3> qc = {query.x, query.y, query.z};
+        for (const ReferenceEntry& e : entries) {
+          const std::array<std::uint32_t, 3> pc = {e.x, e.y, e.z};
+          bool near = true;     // within reach cell widths along every axis: must be found
+          bool far = false;     // beyond reach + 1 cell widths along some axis: must not be
+          for (int a = 0; a < 3; ++a) {
+            const double s = periodic[a] ? axis_separation(qc[a], pc[a])
+                                         : (static_cast<double>(pc[a]) - qc[a]) / (UNITS / 4);
+            const double width = 1.0 / cells[a];
+            if (std::abs(s) >= reach[a] * width) near = false;
+            if (2 * reach[a] + 1 < cells[a] && std::abs(s) >= (reach[a] + 1) * width) far = true;
+          }
+          if (near) {
+            EXPECT_EQ(seen.count(e.item), 1u) << "missed item " << e.item;
+          }
+          if (far) {
+            EXPECT_EQ(seen.count(e.item), 0u) << "too far, item " << e.item;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(ReferenceGrid, WalledAxisCellsSpanTheContainerAndClampOutside) {
   const ReferenceGrid grid({4, 1, 1}, {}, {false, true, true});
   const std::uint32_t first = ReferenceGrid::WALLED_FIRST;

@@ -146,6 +146,29 @@ TEST(PackingValidation, BinaryRatio3MixturePacksDenserThanEqualSpheres) {
   EXPECT_LT(binary.packing_fraction, 0.74);
 }
 
+TEST(PackingValidation, SizeRatio7MixturePacksDenserThanEqualSpheres) {
+  // Size ratio 7 (the paper's widest): one reference grid per size class.
+  const PeriodicBox box;
+  const auto mix = pebblepack::psd::binary_diameters(5000, 7e-3, 1e-3, 0.7);
+  const Packing binary = pack(box, mix, 1e-2, 1);
+  expect_valid_packing(binary, box, mix);
+  const Packing equal = pack(box, pebblepack::psd::equal_diameters(5000, 1e-3), 1e-2, 1);
+  EXPECT_GT(binary.packing_fraction, equal.packing_fraction + 0.02)
+      << "binary " << binary.packing_fraction << ", equal " << equal.packing_fraction;
+}
+
+TEST(PackingValidation, SizeRatio20MixturePacksDenserThanEqualSpheres) {
+  // Size ratio 20 at phi_L = 0.9: 17 large spheres among 15000, the fewest for which the
+  // largest fit the periodic box (its edge must exceed twice their contact range).
+  const PeriodicBox box;
+  const auto mix = pebblepack::psd::binary_diameters(15000, 20e-3, 1e-3, 0.9);
+  const Packing binary = pack(box, mix, 1e-2, 1);
+  expect_valid_packing(binary, box, mix);
+  const Packing equal = pack(box, pebblepack::psd::equal_diameters(15000, 1e-3), 1e-2, 1);
+  EXPECT_GT(binary.packing_fraction, equal.packing_fraction + 0.02)
+      << "binary " << binary.packing_fraction << ", equal " << equal.packing_fraction;
+}
+
 TEST(PackingValidation, NonCubicBox) {
   const PeriodicBox box({1.0, 1.5, 0.75});
   const auto d = pebblepack::psd::binary_diameters(1000, 2.0, 1.0, 0.5);
