@@ -100,11 +100,7 @@ double Annulus::signed_distance(const core::Vec3& point, core::Vec3* inward_norm
   // [R_i, R_o] x [0, H] in (rho, z), and the nearest point of a solid of revolution lies there.
   const double radial = inner < 0.0 ? -inner : (outer < 0.0 ? outer : 0.0);  // along e_r
   const double axial = lower < 0.0 ? -lower : (upper < 0.0 ? upper : 0.0);
-  const double distance = std::hypot(radial, axial);
-  if (inward_normal != nullptr) {
-    *inward_normal = {ex * radial / distance, ey * radial / distance, axial / distance};
-  }
-  return -distance;
+  return detail::outside_distance_of_revolution(radial, axial, ex, ey, inward_normal);
 }
 
 core::Vec3 Annulus::push_inside(const core::Vec3& centre, double radius) const {

@@ -74,11 +74,7 @@ double Cylinder::signed_distance(const core::Vec3& point, core::Vec3* inward_nor
   // half-plane through the axis, where the cylinder is the rectangle [0, R] x [0, H] in (rho, z).
   const double radial = side < 0.0 ? side : 0.0;  // displacement along e_r
   const double axial = lower < 0.0 ? -lower : (upper < 0.0 ? upper : 0.0);
-  const double distance = std::hypot(radial, axial);
-  if (inward_normal != nullptr) {
-    *inward_normal = {ex * radial / distance, ey * radial / distance, axial / distance};
-  }
-  return -distance;
+  return detail::outside_distance_of_revolution(radial, axial, ex, ey, inward_normal);
 }
 
 core::Vec3 Cylinder::push_inside(const core::Vec3& centre, double radius) const {

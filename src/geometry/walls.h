@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "pebblepack/core/vec3.h"
+
 namespace pebblepack::geometry::detail {
 
 /// Throws std::invalid_argument unless `value` is a finite number > 0.
@@ -71,6 +73,19 @@ inline void move_to_radius(double& x, double& y, double ux, double uy, double ta
     }
     target = std::max(0.0, std::nextafter(target, way > 0 ? INF : 0.0));
   }
+}
+
+/// Outside a solid of revolution about the z axis (cylinder, annulus): minus the distance to
+/// its nearest point, which lies in the point's own half-plane through the axis; `radial` and
+/// `axial` are the displacements to that point along e_r = (ex, ey, 0) and along z, and
+/// `inward_normal` (if given) receives the unit vector along the displacement.
+inline double outside_distance_of_revolution(double radial, double axial, double ex, double ey,
+                                             core::Vec3* inward_normal) {
+  const double distance = std::hypot(radial, axial);
+  if (inward_normal != nullptr) {
+    *inward_normal = {ex * radial / distance, ey * radial / distance, axial / distance};
+  }
+  return -distance;
 }
 
 }  // namespace pebblepack::geometry::detail

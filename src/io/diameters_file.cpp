@@ -19,15 +19,6 @@ struct SizeColumn {
   bool radius = false;
 };
 
-std::string join(const std::vector<std::string_view>& fields) {
-  std::string joined;
-  for (const auto& f : fields) {
-    if (!joined.empty()) joined += ", ";
-    joined += f;
-  }
-  return joined;
-}
-
 /// A first content line is a CSV header if it has several fields or is a lone column name.
 bool is_header(std::string_view content) {
   const auto fields = detail::split_fields(content);
@@ -61,7 +52,7 @@ std::vector<double> read_diameters(std::istream& in, const std::string& name) {
         }
         if (!column) {
           fail(number,
-               fmt::format("header has no 'diameter' or 'r' column (columns: {})", join(fields)));
+               fmt::format("header has no 'diameter' or 'r' column (columns: {})", detail::join(fields)));
         }
         continue;
       }

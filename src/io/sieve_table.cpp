@@ -15,15 +15,6 @@ namespace {
 
 constexpr double END_TOLERANCE = 1e-9;
 
-std::string join(const std::vector<std::string_view>& fields) {
-  std::string joined;
-  for (const auto& f : fields) {
-    if (!joined.empty()) joined += ", ";
-    joined += f;
-  }
-  return joined;
-}
-
 }  // namespace
 
 SieveTable read_sieve_table(std::istream& in, const std::string& name) {
@@ -58,7 +49,7 @@ SieveTable read_sieve_table(std::istream& in, const std::string& name) {
       if (!diameter_column || !fraction_column) {
         fail(number, fmt::format("header must name a 'diameter' column and a 'fraction_passing' "
                                  "(or 'percent_passing') column (columns: {})",
-                                 join(fields)));
+                                 detail::join(fields)));
       }
       continue;
     }

@@ -82,4 +82,14 @@ inline std::optional<long long> parse_integer(std::string_view text) {
   return value;
 }
 
+/// The fields separated by ", " (for messages listing the columns found).
+inline std::string join(const std::vector<std::string_view>& fields) {
+  std::string joined;
+  for (const auto& f : fields) {
+    if (!joined.empty()) joined += ", ";
+    joined += f;
+  }
+  return joined;
+}
+
 }  // namespace pebblepack::io::detail

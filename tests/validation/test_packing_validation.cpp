@@ -146,27 +146,28 @@ TEST(PackingValidation, BinaryRatio3MixturePacksDenserThanEqualSpheres) {
   EXPECT_LT(binary.packing_fraction, 0.74);
 }
 
-TEST(PackingValidation, SizeRatio7MixturePacksDenserThanEqualSpheres) {
-  // Size ratio 7 (the paper's widest): one reference grid per size class.
+/// A binary mixture of `n` spheres at size ratio `ratio` and large-sphere volume fraction
+/// `phi_large`, packed at delta = 1e-2: valid (brute force), and denser than equal spheres at the
+/// same N, delta and seed.
+void expect_mixture_valid_and_denser(std::size_t n, double ratio, double phi_large) {
   const PeriodicBox box;
-  const auto mix = pebblepack::psd::binary_diameters(5000, 7e-3, 1e-3, 0.7);
+  const auto mix = pebblepack::psd::binary_diameters(n, ratio * 1e-3, 1e-3, phi_large);
   const Packing binary = pack(box, mix, 1e-2, 1);
   expect_valid_packing(binary, box, mix);
-  const Packing equal = pack(box, pebblepack::psd::equal_diameters(5000, 1e-3), 1e-2, 1);
+  const Packing equal = pack(box, pebblepack::psd::equal_diameters(n, 1e-3), 1e-2, 1);
   EXPECT_GT(binary.packing_fraction, equal.packing_fraction + 0.02)
       << "binary " << binary.packing_fraction << ", equal " << equal.packing_fraction;
 }
 
+TEST(PackingValidation, SizeRatio7MixturePacksDenserThanEqualSpheres) {
+  // Size ratio 7 (the paper's widest): one reference grid per size class.
+  expect_mixture_valid_and_denser(5000, 7.0, 0.7);
+}
+
 TEST(PackingValidation, SizeRatio20MixturePacksDenserThanEqualSpheres) {
-  // Size ratio 20 at phi_L = 0.9: 17 large spheres among 15000, the fewest for which the
+  // Size ratio 20 at phi_L = 0.9: 17 large spheres among 15000, about the fewest for which the
   // largest fit the periodic box (its edge must exceed twice their contact range).
-  const PeriodicBox box;
-  const auto mix = pebblepack::psd::binary_diameters(15000, 20e-3, 1e-3, 0.9);
-  const Packing binary = pack(box, mix, 1e-2, 1);
-  expect_valid_packing(binary, box, mix);
-  const Packing equal = pack(box, pebblepack::psd::equal_diameters(15000, 1e-3), 1e-2, 1);
-  EXPECT_GT(binary.packing_fraction, equal.packing_fraction + 0.02)
-      << "binary " << binary.packing_fraction << ", equal " << equal.packing_fraction;
+  expect_mixture_valid_and_denser(15000, 20.0, 0.9);
 }
 
 TEST(PackingValidation, NonCubicBox) {
