@@ -183,9 +183,19 @@ TriangleBvh::TriangleBvh(const std::vector<Vec3>& vertices,
 
   triangles_.resize(face_count);
   pseudonormals_.resize(face_count);
+  planes_.resize(face_count);
   for (std::uint32_t i = 0; i < face_count; ++i) {
-    triangles_[i] = by_face[order[i]];
+    const Triangle& t = by_face[order[i]];
+    triangles_[i] = t;
     pseudonormals_[i] = normals_by_face[order[i]];
+    // Counter-clockwise seen against the normal: edge x normal points away from the third vertex.
+    Planes& s = planes_[i];
+    s.normal = t.normal;
+    s.offset = dot(t.normal, t.a);
+    s.edge_normal = {unit(cross(t.b - t.a, t.normal)), unit(cross(t.c - t.b, t.normal)),
+                     unit(cross(t.a - t.c, t.normal))};
+    s.edge_offset = {dot(s.edge_normal[0], t.a), dot(s.edge_normal[1], t.b),
+                     dot(s.edge_normal[2], t.c)};
   }
 }
 
@@ -383,6 +393,81 @@ bool TriangleBvh::any_within(const Vec3& p, double distance2) const {
     }
   }
   return false;
+}
+
+bool TriangleBvh::closest_among(const Vec3& p, const std::uint32_t* candidates,
+                                std::size_t count, Hit& hit) const {
+  double best = std::numeric_limits<double>::infinity();
+  double threshold = best;
+  bool found = false;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = candidates[k];
+    const Planes& s = planes_[i];
+    // Skipped by the plane alone, or with an edge plane (see Planes), against the best so far
+    // plus the slack of closest().
+    const double plane = s.plane(p);
+    const double plane2 = plane * plane;
+    if (plane2 >= threshold) continue;
+    const double b0 = s.edge(0, p);
+    if (b0 > 0.0 && plane2 + b0 * b0 >= threshold) continue;
+    const double b1 = s.edge(1, p);
+    if (b1 > 0.0 && plane2 + b1 * b1 >= threshold) continue;
+    const double b2 = s.edge(2, p);
+    if (b2 > 0.0 && plane2 + b2 * b2 >= threshold) continue;
+    TrianglePoint q;
+    if (b0 > 0.0 || b1 > 0.0 || b2 > 0.0) {
+      const Triangle& t = triangles_[i];
+      q = closest_point_on_triangle(p, t.a, t.b, t.c);
+    } else {
+      q = {p - s.normal * plane, TriangleFeature::face};
+    }
+    // As in closest(): the distance of the point reported, so that the offset to it over the
+    // distance is a unit vector to rounding.
+    const double d2 = norm2(p - q.point);
+    if (d2 < best) {
+      best = d2;
+      const double reach = std::sqrt(d2) + slack_;
+      threshold = reach * reach;
+      found = true;
+      hit.distance2 = d2;
+      hit.triangle = i;
+      hit.feature = q.feature;
+      hit.point = q.point;
+    }
+  }
+  return found;
+}
+
+bool TriangleBvh::collect_within(const Vec3& p, double distance2, std::size_t max_count,
+                                 std::vector<std::uint32_t>& out) const {
+  const double reach = std::sqrt(distance2) + slack_;
+  const double threshold = reach * reach;
+  std::array<std::uint32_t, MAX_DEPTH + 4> stack;
+  int top = 0;
+  std::size_t appended = 0;
+  if (!(box_distance2(p, nodes_[0].lower, nodes_[0].upper) < threshold)) return true;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const Triangle& t = triangles_[i];
+        const double plane = dot(p - t.a, t.normal);
+        if (plane * plane >= threshold) continue;
+        if (!(distance2_lower_bound(i, p) < threshold)) continue;
+        if (++appended > max_count) return false;
+        out.push_back(i);
+      }
+      continue;
+    }
+    assert(top + 2 <= static_cast<int>(stack.size()));
+    for (std::uint32_t child = node.first; child < node.first + 2; ++child) {
+      if (box_distance2(p, nodes_[child].lower, nodes_[child].upper) < threshold) {
+        stack[top++] = child;
+      }
+    }
+  }
+  return true;
 }
 
 const Vec3& TriangleBvh::outward_pseudonormal(const Hit& hit) const {

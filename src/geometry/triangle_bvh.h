@@ -4,7 +4,9 @@
 // queries, with the angle-weighted pseudonormals that give the side of the surface a point is on
 // (private to src/geometry).
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -40,17 +42,20 @@ constexpr core::Vec3 cross(const core::Vec3& a, const core::Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
+/// A nearest-triangle answer.
+struct TriangleHit {
+  double distance2 = std::numeric_limits<double>::infinity();  ///< squared distance
+  std::uint32_t triangle = 0;  ///< triangle in the tree's own order
+  TriangleFeature feature = TriangleFeature::face;
+  core::Vec3 point;  ///< the nearest point of the surface
+};
+
 /// AABB tree over the triangles of a closed, consistently outward-oriented mesh, split by a binned
 /// surface-area heuristic and stored as a flat node array (the two children of a node adjacent).
 class TriangleBvh {
  public:
   /// A nearest-triangle answer.
-  struct Hit {
-    double distance2 = std::numeric_limits<double>::infinity();  ///< squared distance
-    std::uint32_t triangle = 0;  ///< triangle in the tree's own order
-    TriangleFeature feature = TriangleFeature::face;
-    core::Vec3 point;  ///< the nearest point of the surface
-  };
+  using Hit = TriangleHit;
 
   /// Builds the tree over `faces` (indices into `vertices`), which must form a validated closed,
   /// consistently oriented mesh: the pseudonormals need each edge's two faces.
@@ -66,6 +71,57 @@ class TriangleBvh {
 
   /// Whether some triangle is closer to `p` than sqrt(distance2); stops at the first one found.
   bool any_within(const core::Vec3& p, double distance2) const;
+
+  /// The nearest to `p` of the triangles candidates[0, count) (tree order), as closest() would
+  /// find it among them without bound: the first of the list at the smallest distance. False only
+  /// for an empty list or a NaN point.
+  bool closest_among(const core::Vec3& p, const std::uint32_t* candidates, std::size_t count,
+                     Hit& hit) const;
+
+  /// Appends to `out` (tree order) every triangle nearer to `p` than sqrt(distance2) plus the
+  /// pruning slack, and some farther (those that distance2_lower_bound does not rule out); false,
+  /// with `out` partly filled, as soon as more than `max_count` have been appended.
+  bool collect_within(const core::Vec3& p, double distance2, std::size_t max_count,
+                      std::vector<std::uint32_t>& out) const;
+
+  /// Squared distance from `p` to triangle `triangle` (tree order).
+  double distance2_to(std::uint32_t triangle, const core::Vec3& p) const {
+    const Planes& s = planes_[triangle];
+    if (s.edge(0, p) <= 0.0 && s.edge(1, p) <= 0.0 && s.edge(2, p) <= 0.0) {
+      const double plane = s.plane(p);  // over the face: its plane is nearest
+      return plane * plane;
+    }
+    const Triangle& t = triangles_[triangle];
+    return norm2(p - closest_point_on_triangle(p, t.a, t.b, t.c).point);
+  }
+
+  /// A lower bound of distance2_to(triangle, p), cheaper: by the triangle's plane and the edge
+  /// planes (see edge_normals_).
+  double distance2_lower_bound(std::uint32_t triangle, const core::Vec3& p) const {
+    const Planes& s = planes_[triangle];
+    const double plane = s.plane(p);
+    const double beyond = std::max({0.0, s.edge(0, p), s.edge(1, p), s.edge(2, p)});
+    return plane * plane + beyond * beyond;
+  }
+
+  /// A lower bound of the distance from any point of the cube about `centre` with half edge
+  /// `half_edge` to triangle `triangle`: by the triangle's plane and edge planes.
+  double box_distance_lower_bound(std::uint32_t triangle, const core::Vec3& centre,
+                                  double half_edge) const {
+    const Planes& s = planes_[triangle];
+    // The largest change of dot(x, n) over the cube.
+    const auto reach = [half_edge](const core::Vec3& n) {
+      return half_edge * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
+    };
+    const double plane = std::max(0.0, std::abs(s.plane(centre)) - reach(s.normal));
+    const double beyond = std::max({0.0, s.edge(0, centre) - reach(s.edge_normal[0]),
+                                    s.edge(1, centre) - reach(s.edge_normal[1]),
+                                    s.edge(2, centre) - reach(s.edge_normal[2])});
+    return std::sqrt(plane * plane + beyond * beyond);
+  }
+
+  /// Pruning slack (see closest()).
+  double slack() const { return slack_; }
 
   /// Unit outward angle-weighted pseudonormal at the feature of `hit` (Baerentzen & Aanaes, IEEE
   /// TVCG 11(3), 2005): the face normal inside a face, the mean of the two face normals on an
@@ -89,6 +145,24 @@ class TriangleBvh {
     core::Vec3 c;
     core::Vec3 normal;  ///< unit: the distance to the plane bounds the distance to the face
   };
+  /// The plane of a triangle and the planes through its edges ab, bc, ca along its normal, as
+  /// unit normals (the edge normals pointing away from the triangle) and offsets: beyond an edge
+  /// plane by b > 0, a point at distance h from the triangle's plane is at least sqrt(h^2 + b^2)
+  /// from the triangle (which lies in its plane behind the edge plane); behind all three, its
+  /// nearest point is its projection onto the plane. One cache-line pair per triangle.
+  struct Planes {
+    core::Vec3 normal;
+    double offset = 0.0;  ///< dot(normal, a)
+    std::array<core::Vec3, 3> edge_normal;
+    std::array<double, 3> edge_offset{};  ///< dot(edge_normal[i], a vertex of the edge)
+
+    /// Signed distance of `p` from the triangle's plane, positive outside.
+    double plane(const core::Vec3& p) const { return dot(p, normal) - offset; }
+    /// Signed distance of `p` beyond edge plane `i`.
+    double edge(std::size_t i, const core::Vec3& p) const {
+      return dot(p, edge_normal[i]) - edge_offset[i];
+    }
+  };
   /// Face, vertex (a, b, c) and edge (ab, bc, ca) pseudonormals, in TriangleFeature order.
   using Pseudonormals = std::array<core::Vec3, 7>;
 
@@ -110,6 +184,7 @@ class TriangleBvh {
   std::vector<Node> nodes_;
   std::vector<Triangle> triangles_;           ///< in leaf order
   std::vector<Pseudonormals> pseudonormals_;  ///< in leaf order
+  std::vector<Planes> planes_;                ///< in leaf order
 };
 
 }  // namespace pebblepack::geometry

@@ -29,6 +29,23 @@ constexpr double MINIMUM_RELATIVE_VOLUME = 1e-12;
 constexpr double RELATIVE_TOLERANCE = 1e-12;
 /// Cells of the clearance grid along the longest axis of the bounding box.
 constexpr double GRID_CELLS_LONGEST_AXIS = 32.0;
+/// The candidate grid splits each clearance-grid cell into this many cells along each axis.
+constexpr std::uint32_t CANDIDATE_SUBDIVISION = 2;
+/// Clearance-grid cells (and the layer around them) whose centre is within this many cell sizes
+/// plus half a diagonal inside the surface get candidate lists for each of their subcells.
+constexpr double CANDIDATE_NEAR_BAND_CELLS = 1.5;
+/// Deeper cells, to this depth, get one list each; the deepest are left to the BVH.
+constexpr double CANDIDATE_DEEP_BAND_CELLS = 4.0;
+/// The same outside the surface.
+constexpr double CANDIDATE_OUTSIDE_BAND_CELLS = 0.0;
+/// A clearance-grid cell whose faces that can be nearest number more than this is left to the
+/// BVH (a mesh finely faceted compared with the grid: its candidate lists would be long).
+constexpr std::size_t CANDIDATE_GATHER_LIMIT = 256;
+/// Longest candidate list kept: a query scanning more would be no faster than the BVH.
+constexpr std::size_t MAX_CANDIDATES = 32;
+/// The same for the single list of a deeper cell.
+constexpr std::size_t MAX_DEEP_CANDIDATES = 48;
+
 /// Pushes along the nearest wall's normal before push_inside falls back to bisection.
 constexpr int MAX_PUSHES = 64;
 /// Best grid cells that seed the inradius search.
@@ -184,10 +201,12 @@ Vec3 shift_into_walls(const Vec3& p, const WallConstraint& newest,
 /// pushing along each normal in turn would zig-zag towards the apex of an acute corner, so the
 /// walls met so far are kept as half-spaces and the point goes to the nearest point that
 /// satisfies them all (at most three walls: a vertex). Each target lies a little beyond the
-/// radius so that rounding cannot leave the sphere a hair short of it. The last nearest point
-/// bounds the next search.
+/// radius so that rounding cannot leave the sphere a hair short of it. `nearest(point, bound2,
+/// hit)` finds the nearest triangle (false for a NaN point), searching first within
+/// sqrt(bound2): the last nearest point bounds the next search.
+template <class Nearest>
 bool push_clear(const TriangleBvh& bvh, double tolerance, double radius, int max_pushes,
-                Vec3& point, TriangleBvh::Hit& hit) {
+                Vec3& point, TriangleBvh::Hit& hit, const Nearest& nearest) {
   Vec3 normal;
   double distance = signed_distance_of_hit(bvh, point, hit, tolerance, &normal);
   if (distance >= radius) return true;
@@ -198,7 +217,7 @@ bool push_clear(const TriangleBvh& bvh, double tolerance, double radius, int max
     const WallConstraint wall{normal, dot(normal, point) + (radius - distance) + overshoot};
     point += shift_into_walls(point, wall, walls, wall_count, tolerance);
     const double bound = norm(point - hit.point) + 2.0 * tolerance;
-    if (!nearest_triangle(bvh, point, bound * bound, hit)) return false;  // NaN
+    if (!nearest(point, bound * bound, hit)) return false;  // NaN
     distance = signed_distance_of_hit(bvh, point, hit, tolerance, &normal);
     if (distance >= radius) return true;
   }
@@ -213,6 +232,7 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> vertices, std::vector<Face> faces)
   bvh_ = std::make_unique<TriangleBvh>(vertices_, faces_);
   build_clearance_grid();
   find_inradius();
+  build_candidate_grid();
 }
 
 TriangleMesh::~TriangleMesh() = default;
@@ -226,7 +246,8 @@ TriangleMesh::TriangleMesh(const TriangleMesh& other)
       tolerance_(other.tolerance_),
       inradius_(other.inradius_),
       deepest_point_(other.deepest_point_),
-      grid_(other.grid_) {}
+      grid_(other.grid_),
+      candidates_(other.candidates_) {}
 
 TriangleMesh& TriangleMesh::operator=(const TriangleMesh& other) {
   if (this != &other) {
@@ -484,7 +505,11 @@ void TriangleMesh::find_inradius() {
          failures < INRADIUS_MAX_FAILED_RAISES && nearest_triangle(*bvh_, x, INFINITE, hit);
          ++iteration) {
       Vec3 y = x;
-      const bool clear = push_clear(*bvh_, tolerance_, f + raise, INRADIUS_MAX_PUSHES, y, hit);
+      const bool clear =
+          push_clear(*bvh_, tolerance_, f + raise, INRADIUS_MAX_PUSHES, y, hit,
+                     [this](const Vec3& p, double bound2, TriangleBvh::Hit& h) {
+                       return nearest_hit(p, bound2, h);
+                     });
       // Even pushes that did not reach the target may have found a deeper point.
       const double fy = signed_distance(y, nullptr);
       if (fy > f) {
@@ -507,6 +532,178 @@ void TriangleMesh::find_inradius() {
   // deepest_point_ is a point of the region at distance `best` from the wall: the largest
   // inscribed sphere is at least that large. The tolerance keeps the promise through rounding.
   inradius_ = std::max(0.0, best - tolerance_);
+}
+
+void TriangleMesh::build_candidate_grid() {
+  // Blocks: the clearance-grid cells and one layer of them around the grid (points just outside
+  // the bounding box), each split into SUBDIVISION^3 candidate cells.
+  const double block = grid_.cell_size;
+  const std::uint32_t k = CANDIDATE_SUBDIVISION;
+  std::array<std::uint32_t, 3> blocks{};
+  for (std::size_t a = 0; a < 3; ++a) blocks[a] = grid_.cells[a] + 2;
+  CandidateGrid& g = candidates_;
+  g.origin = grid_.origin - Vec3{block, block, block};
+  g.cell_size = block / k;
+  g.inverse_cell_size = 1.0 / g.cell_size;
+  g.cells = {k * blocks[0], k * blocks[1], k * blocks[2]};
+  const std::size_t cell_count =
+      std::size_t{g.cells[0]} * std::size_t{g.cells[1]} * std::size_t{g.cells[2]};
+  g.first.assign(cell_count, 0);
+  g.count.assign(cell_count, 0);
+  g.triangles.clear();
+
+  // Every bound is taken over a box grown by the tolerance, which covers the rounding of
+  // candidates_of's cell index; comparisons keep the same margin for the rounding of distances.
+  const double margin = 4.0 * tolerance_;
+  const double block_half_edge = 0.5 * block + tolerance_;
+  const double block_half_diagonal = std::sqrt(3.0) * block_half_edge;
+  std::vector<std::uint32_t> gathered;
+  std::vector<std::pair<double, std::uint32_t>> by_block_distance;
+  std::vector<std::pair<double, std::uint32_t>> kept;
+  // The faces of `by_block_distance` that can be nearest to a point of the cube about `centre`
+  // (half edge `half_edge`, tolerance included) into `kept`, by increasing lower bound; false
+  // when more than `limit`. `upper` bounds the distance from any point of the cell to the
+  // surface; lower bounds of a face's distance to the cell come from the centre (the distance
+  // to a face is 1-Lipschitz) and from the face's plane and edge planes.
+  const auto list_faces = [&](const Vec3& centre, double half_edge, std::size_t limit) {
+    const double half_diagonal = std::sqrt(3.0) * half_edge;
+    double upper = INFINITE;
+    std::uint32_t nearest = 0;
+    kept.clear();
+    for (const auto& entry : by_block_distance) {
+      // The cell lies in the block: the faces from here on are all farther than `upper`.
+      if (entry.first - block_half_diagonal > upper + margin) break;
+      const std::uint32_t f = entry.second;
+      double lower = bvh_->box_distance_lower_bound(f, centre, half_edge);
+      if (lower > upper + margin) continue;
+      double e = std::sqrt(bvh_->distance2_lower_bound(f, centre));
+      if (e + half_diagonal < upper) {
+        e = std::sqrt(bvh_->distance2_to(f, centre));  // exact
+        if (e + half_diagonal < upper) {
+          upper = e + half_diagonal;
+          nearest = f;
+        }
+      }
+      lower = std::max(lower, e - half_diagonal);
+      if (lower <= upper + margin) kept.emplace_back(lower, f);
+    }
+    // Tighter: the distance to the face nearest the centre is convex, so largest over the cell
+    // at one of its corners.
+    double corner_upper = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 p = centre + Vec3{(corner & 1) ? half_edge : -half_edge,
+                                   (corner & 2) ? half_edge : -half_edge,
+                                   (corner & 4) ? half_edge : -half_edge};
+      corner_upper = std::max(corner_upper, bvh_->distance2_to(nearest, p));
+    }
+    upper = std::min(upper, std::sqrt(corner_upper));
+    kept.erase(std::remove_if(kept.begin(), kept.end(),
+                              [&](const std::pair<double, std::uint32_t>& entry) {
+                                return entry.first > upper + margin;
+                              }),
+               kept.end());
+    if (kept.size() > limit) return false;
+    // Nearest first: a query then skips most of the rest by their lower bounds.
+    std::sort(kept.begin(), kept.end());
+    return true;
+  };
+  const auto cell_index = [&](std::uint32_t i, std::uint32_t j, std::uint32_t l) {
+    return i + std::size_t{g.cells[0]} * (j + std::size_t{g.cells[1]} * l);
+  };
+
+  const double half_edge = 0.5 * g.cell_size + tolerance_;
+  for (std::uint32_t bz = 0; bz < blocks[2]; ++bz) {
+    for (std::uint32_t by = 0; by < blocks[1]; ++by) {
+      for (std::uint32_t bx = 0; bx < blocks[0]; ++bx) {
+        const Vec3 block_centre = g.origin + Vec3{(bx + 0.5) * block, (by + 0.5) * block,
+                                                  (bz + 0.5) * block};
+        // The distance at the centre of a block: from the clearance grid, whose cells the
+        // blocks inside it are.
+        double distance = 0.0;
+        if (bx > 0 && by > 0 && bz > 0 && bx <= grid_.cells[0] && by <= grid_.cells[1] &&
+            bz <= grid_.cells[2]) {
+          distance = grid_.centre_distance[(bx - 1) +
+                                           grid_.cells[0] * ((by - 1) + grid_.cells[1] * (bz - 1))];
+        } else {
+          distance = evaluate_signed_distance(*bvh_, block_centre, INFINITE, tolerance_, nullptr);
+        }
+        // Outside, where pushed spheres seldom are, a thin band only.
+        const double depth = (std::abs(distance) - block_half_diagonal) / block;
+        const bool near = depth <= (distance > 0.0 ? CANDIDATE_NEAR_BAND_CELLS
+                                                   : CANDIDATE_OUTSIDE_BAND_CELLS);
+        if (!near && !(distance > 0.0 && depth <= CANDIDATE_DEEP_BAND_CELLS)) continue;
+        // A face nearest to a point p of the block is within d(p) <= distance + half diagonal
+        // of p, so within distance + a diagonal of the centre.
+        const double reach = std::abs(distance) + 2.0 * block_half_diagonal + margin;
+        gathered.clear();
+        if (!bvh_->collect_within(block_centre, reach * reach, CANDIDATE_GATHER_LIMIT,
+                                  gathered)) {
+          continue;
+        }
+        // By a lower bound of their distance to the block centre: the first faces of a cell then
+        // bound the rest, and the scan stops where that bound, less the way to the cell, exceeds
+        // the cell's upper bound.
+        by_block_distance.clear();
+        for (const std::uint32_t f : gathered) {
+          by_block_distance.emplace_back(
+              std::sqrt(bvh_->distance2_lower_bound(f, block_centre)), f);
+        }
+        std::sort(by_block_distance.begin(), by_block_distance.end());
+        if (!near) {
+          // Deeper: one list for the whole block, shared by its cells.
+          if (!list_faces(block_centre, block_half_edge, MAX_DEEP_CANDIDATES)) continue;
+          const auto first = static_cast<std::uint32_t>(g.triangles.size());
+          for (const auto& entry : kept) g.triangles.push_back(entry.second);
+          for (std::uint32_t l = bz * k; l < bz * k + k; ++l) {
+            for (std::uint32_t j = by * k; j < by * k + k; ++j) {
+              for (std::uint32_t i = bx * k; i < bx * k + k; ++i) {
+                g.first[cell_index(i, j, l)] = first;
+                g.count[cell_index(i, j, l)] = static_cast<std::uint8_t>(kept.size());
+              }
+            }
+          }
+          continue;
+        }
+        for (std::uint32_t l = bz * k; l < bz * k + k; ++l) {
+          for (std::uint32_t j = by * k; j < by * k + k; ++j) {
+            for (std::uint32_t i = bx * k; i < bx * k + k; ++i) {
+              const Vec3 centre = g.origin + Vec3{(i + 0.5) * g.cell_size, (j + 0.5) * g.cell_size,
+                                                  (l + 0.5) * g.cell_size};
+              if (!list_faces(centre, half_edge, MAX_CANDIDATES)) continue;
+              g.first[cell_index(i, j, l)] = static_cast<std::uint32_t>(g.triangles.size());
+              g.count[cell_index(i, j, l)] = static_cast<std::uint8_t>(kept.size());
+              for (const auto& entry : kept) g.triangles.push_back(entry.second);
+            }
+          }
+        }
+      }
+    }
+  }
+  g.triangles.shrink_to_fit();
+}
+
+bool TriangleMesh::candidates_of(const Vec3& point, const std::uint32_t*& list,
+                                 std::size_t& length) const {
+  const CandidateGrid& g = candidates_;
+  if (g.count.empty()) return false;
+  std::array<std::size_t, 3> index{};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto a = static_cast<std::size_t>(axis);
+    const double t = (point[axis] - g.origin[axis]) * g.inverse_cell_size;
+    if (!(t >= 0.0 && t < static_cast<double>(g.cells[a]))) return false;
+    index[a] = static_cast<std::size_t>(t);
+  }
+  const std::size_t cell = index[0] + g.cells[0] * (index[1] + g.cells[1] * index[2]);
+  length = g.count[cell];
+  list = g.triangles.data() + g.first[cell];
+  return length > 0;
+}
+
+bool TriangleMesh::nearest_hit(const Vec3& point, double bound2, TriangleHit& hit) const {
+  const std::uint32_t* list = nullptr;
+  std::size_t length = 0;
+  if (candidates_of(point, list, length)) return bvh_->closest_among(point, list, length, hit);
+  return nearest_triangle(*bvh_, point, bound2, hit);
 }
 
 bool TriangleMesh::locate_cell(const Vec3& point, std::uint32_t& cell) const {
@@ -537,6 +734,13 @@ core::Aabb TriangleMesh::bounding_box() const { return bounding_box_; }
 double TriangleMesh::inradius() const { return inradius_; }
 
 double TriangleMesh::signed_distance(const Vec3& point, Vec3* inward_normal) const {
+  const std::uint32_t* list = nullptr;
+  std::size_t length = 0;
+  if (candidates_of(point, list, length)) {
+    TriangleBvh::Hit hit;
+    bvh_->closest_among(point, list, length, hit);  // a listed cell: a finite point
+    return signed_distance_of_hit(*bvh_, point, hit, tolerance_, inward_normal);
+  }
   // The nearest triangle is no farther than the cell centre's wall plus the way to the centre:
   // a bound that lets the search skip far subtrees from the start.
   double bound2 = INFINITE;
@@ -564,13 +768,18 @@ Vec3 TriangleMesh::push_inside(const Vec3& centre, double radius) const {
     }
   }
 
-  // Fast path 2: no triangle within the radius, and the point is inside. The open balls of
-  // radius `radius` about the point and of the centre's distance about the cell centre are both
-  // free of the surface; where they overlap, the point is on the cell centre's side. (The bounded
-  // query reports the same nearest triangle as an unbounded one when there is one within the
-  // radius, so this agrees bit for bit with signed_distance.)
+  // Near the surface, the candidate list of the centre's cell gives the nearest triangle, as in
+  // signed_distance. Elsewhere, fast path 2: no triangle within the radius, and the point is
+  // inside. The open balls of radius `radius` about the point and of the centre's distance about
+  // the cell centre are both free of the surface; where they overlap, the point is on the cell
+  // centre's side. (The bounded query reports the same nearest triangle as an unbounded one when
+  // there is one within the radius, so this agrees bit for bit with signed_distance.)
   TriangleBvh::Hit hit;
-  if (!bvh_->closest(centre, radius * radius, hit)) {
+  const std::uint32_t* list = nullptr;
+  std::size_t length = 0;
+  if (candidates_of(centre, list, length)) {
+    bvh_->closest_among(centre, list, length, hit);
+  } else if (!bvh_->closest(centre, radius * radius, hit)) {
     if (in_grid) {
       const double centre_distance = grid_.centre_distance[cell];
       if (to_cell_centre == INFINITE) to_cell_centre = norm(centre - cell_centre(cell));
@@ -582,7 +791,10 @@ Vec3 TriangleMesh::push_inside(const Vec3& centre, double radius) const {
   }
   if (signed_distance_of_hit(*bvh_, centre, hit, tolerance_, nullptr) >= radius) return centre;
   Vec3 point = centre;
-  if (push_clear(*bvh_, tolerance_, radius, MAX_PUSHES, point, hit)) return point;
+  const auto nearest = [this](const Vec3& p, double bound2, TriangleBvh::Hit& h) {
+    return nearest_hit(p, bound2, h);
+  };
+  if (push_clear(*bvh_, tolerance_, radius, MAX_PUSHES, point, hit, nearest)) return point;
   return fall_back_towards_deepest_point(point, radius);
 }
 
@@ -640,6 +852,8 @@ std::unique_ptr<Container> TriangleMesh::scaled(double factor) const {
     throw std::invalid_argument(
         fmt::format("TriangleMesh: scale factor must be a finite number > 0 (got {})", factor));
   }
+  // Multiplying by 1 changes no vertex, and the build is deterministic: the same mesh.
+  if (factor == 1.0) return clone();
   std::vector<Vec3> vertices = vertices_;
   for (Vec3& v : vertices) v *= factor;
   return std::make_unique<TriangleMesh>(std::move(vertices), faces_);

@@ -509,6 +509,95 @@ TEST(TriangleMesh, FastPathsGiveTheSameAnswersAsTheExactDistance) {
   }
 }
 
+// ---- candidate lists near the surface ----
+
+/// Points near the surface: on a random face, offset along a random direction by 1e-7 to 0.1 of
+/// the diagonal; each also with one, two or three coordinates moved onto the nearest plane of the
+/// candidate grid as built today (cells of 1/64 of the longest bounding-box edge from 1/32 below
+/// the box), that is onto the faces, edges and corners of its cells, where rounding decides the
+/// cell. The checks do not rely on that layout; it only aims the points at the boundaries.
+std::vector<Vec3> near_surface_points(const TriangleMesh& mesh, RandomEngine& engine, int count) {
+  const auto box = mesh.bounding_box();
+  const Vec3 extent = box.extent();
+  const double longest = std::max({extent.x, extent.y, extent.z});
+  const double cell = longest / 64.0;
+  const Vec3 origin = box.lower - Vec3{2.0 * cell, 2.0 * cell, 2.0 * cell};
+  const double size = norm(extent);
+  std::vector<Vec3> points;
+  for (int i = 0; i < count; ++i) {
+    const Face& f = mesh.faces()[pebblepack::core::uniform_index(engine, mesh.faces().size())];
+    double u = uniform01(engine);
+    double v = uniform01(engine);
+    if (u + v > 1.0) {
+      u = 1.0 - u;
+      v = 1.0 - v;
+    }
+    const Vec3& a = mesh.vertices()[f[0]];
+    const Vec3 on_face = a + (mesh.vertices()[f[1]] - a) * u + (mesh.vertices()[f[2]] - a) * v;
+    const Vec3 p =
+        on_face + unit_vector(engine) * (size * std::pow(10.0, uniform(engine, -7.0, -1.0)));
+    points.push_back(p);
+    const auto snapped = [&](int axes) {
+      Vec3 q = p;
+      for (int axis = 0; axis < 3; ++axis) {
+        if ((axes >> axis) & 1) {
+          q[axis] = origin[axis] + std::round((p[axis] - origin[axis]) / cell) * cell;
+        }
+      }
+      return q;
+    };
+    points.push_back(snapped(1 << (i % 3)));        // on a cell face
+    points.push_back(snapped(7 & ~(1 << (i % 3))));  // on a cell edge
+    points.push_back(snapped(7));                    // on a cell corner
+  }
+  return points;
+}
+
+TEST(TriangleMesh, NearSurfaceQueriesMatchBruteForceOnCellsAndTheirBoundaries) {
+  // Near the surface the nearest face comes from a short candidate list per grid cell instead of
+  // the BVH: distance, side, normal and push_inside against brute force over every face, and a
+  // copy answering bit for bit the same.
+  RandomEngine engine = make_random_engine(19);
+  const std::vector<TriangleMesh> meshes = {build(box_mesh({0, 0, 0}, {1, 1, 1})),
+                                            build(faceted_cylinder_mesh(10.0, 20.0, 128)),
+                                            build(l_prism_mesh())};
+  for (const TriangleMesh& mesh : meshes) {
+    const TriangleMesh copy = mesh;
+    const double size = norm(mesh.bounding_box().extent());
+    int pushed = 0;
+    int kept = 0;
+    for (const Vec3& p : near_surface_points(mesh, engine, 700)) {
+      const double expected = brute_distance(mesh, p);
+      Vec3 normal;
+      const double d = mesh.signed_distance(p, &normal);
+      ASSERT_NEAR(std::abs(d), expected, 1e-12 * size) << p.x << " " << p.y << " " << p.z;
+      ASSERT_NEAR(norm(normal), 1.0, 1e-12);
+      if (expected > 1e-9 * size) {
+        ASSERT_EQ(d > 0.0, ray_parity_inside(mesh, p)) << p.x << " " << p.y << " " << p.z;
+        const Vec3 towards_surface = p + normal * (d > 0.0 ? -0.5 * expected : 0.5 * expected);
+        ASSERT_NEAR(brute_distance(mesh, towards_surface), 0.5 * expected, 1e-9 * size)
+            << p.x << " " << p.y << " " << p.z;
+      }
+      ASSERT_EQ(copy.signed_distance(p, nullptr), d);
+
+      const double radius = mesh.inradius() * std::pow(10.0, uniform(engine, -2.5, -0.5));
+      const Vec3 q = mesh.push_inside(p, radius);
+      ASSERT_TRUE(copy.push_inside(p, radius) == q);
+      if (d >= radius) {
+        ASSERT_TRUE(q == p) << "moved a sphere that was clear";
+        ++kept;
+        continue;
+      }
+      ++pushed;
+      ASSERT_GE(mesh.signed_distance(q, nullptr), radius) << p.x << " " << p.y << " " << p.z;
+      ASSERT_GE(brute_distance(mesh, q), radius - 1e-12 * size);
+      ASSERT_TRUE(ray_parity_inside(mesh, q));
+    }
+    EXPECT_GT(pushed, 1000);
+    EXPECT_GT(kept, 100);
+  }
+}
+
 // ---- sample_interior ----
 
 TEST(TriangleMesh, SampleInteriorKeepsTheClearanceAndIsUniform) {

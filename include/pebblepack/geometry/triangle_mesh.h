@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -10,11 +11,13 @@
 namespace pebblepack::geometry {
 
 class TriangleBvh;
+struct TriangleHit;
 
 /// The region enclosed by a closed, consistently oriented triangle mesh (for instance read from
-/// STL), in the coordinates of its vertices. Distance queries go through a bounding-volume
-/// hierarchy over the faces, the side of the surface from angle-weighted pseudonormals; points
-/// provably far from the surface are answered without one. Self-intersecting surfaces are not
+/// STL), in the coordinates of its vertices. Distance queries near the surface scan a short
+/// list of candidate faces kept per grid cell, elsewhere they go through a bounding-volume
+/// hierarchy over the faces; the side of the surface comes from angle-weighted pseudonormals,
+/// and points provably far from the surface are answered without any face. Self-intersecting surfaces are not
 /// detected (their inside is not well defined).
 class TriangleMesh final : public Container {
  public:
@@ -76,12 +79,36 @@ class TriangleMesh final : public Container {
     std::vector<double> upper_bounds;
   };
 
+  /// Finer uniform grid over the surface band (the clearance grid's cells, and one more layer of
+  /// them outside, each split into SUBDIVISION^3 cells), holding for each cell near the surface
+  /// the faces that can be nearest to some point of it: a query there scans that short list
+  /// instead of walking the BVH. A face is listed when a lower bound of its distance to the cell
+  /// is at most the smallest upper bound over all faces (distance-field candidate culling).
+  struct CandidateGrid {
+    core::Vec3 origin;                     ///< lower corner of cell (0, 0, 0)
+    double cell_size = 0.0;                ///< edge of a cubic cell
+    double inverse_cell_size = 0.0;        ///< 1 / cell_size
+    std::array<std::uint32_t, 3> cells{};  ///< cells along x, y, z
+    /// Per cell, x fastest: its faces are triangles[first[c], first[c] + count[c]), BVH order,
+    /// by increasing lower bound; count 0 for a cell without a list (the BVH answers there).
+    std::vector<std::uint32_t> first;
+    std::vector<std::uint8_t> count;
+    std::vector<std::uint32_t> triangles;
+  };
+
   void validate_and_orient();
   void build_clearance_grid();
+  void build_candidate_grid();
   void find_inradius();
   /// Index of the grid cell holding `point`, or false when it lies outside the grid.
   bool locate_cell(const core::Vec3& point, std::uint32_t& cell) const;
   core::Vec3 cell_centre(std::uint32_t cell) const;
+  /// The nearest triangle to `point` (false only for a NaN point): from the candidate list of its
+  /// cell where it has one, else through the BVH, searching first within sqrt(bound2).
+  bool nearest_hit(const core::Vec3& point, double bound2, TriangleHit& hit) const;
+  /// The candidate list of the cell holding `point`, or false when there is none.
+  bool candidates_of(const core::Vec3& point, const std::uint32_t*& list,
+                     std::size_t& length) const;
   core::Vec3 fall_back_towards_deepest_point(core::Vec3 point, double radius) const;
 
   std::vector<core::Vec3> vertices_;
@@ -95,6 +122,7 @@ class TriangleMesh final : public Container {
   double inradius_ = 0.0;
   core::Vec3 deepest_point_;  ///< a point whose signed distance is >= inradius_
   ClearanceGrid grid_;
+  CandidateGrid candidates_;
 };
 
 }  // namespace pebblepack::geometry
