@@ -954,14 +954,18 @@ Packing JodreyToryState::finish() {
 
   // The tracked minimum is exact for pairs closer than r~_out; other pairs are not tracked, and
   // at the end the last contraction step can leave r~_in above r~_out. So take the final r~_in
-  // as the minimum of Eq. 2 over all pairs within the search scale (f <= 1, so a search
-  // distance of twice that scale covers them), measured on the centres as they will be written.
+  // as the minimum of Eq. 2 over all pairs closer than (f_I + f_J) times the search scale,
+  // measured on the centres as they will be written.
   double final_inner = search_scale;
-  grid::for_each_close_pair(centres, bounds, periodic_, 2.0 * search_scale,
-                            [&](std::uint32_t i, std::uint32_t j, double d) {
-                              final_inner =
-                                  std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
-                            });
+  {
+    std::vector<double> reach(n);
+    for (std::size_t i = 0; i < n; ++i) reach[i] = spheres_[i].f * search_scale;
+    grid::for_each_contact_pair(centres, reach, bounds, periodic_,
+                                [&](std::uint32_t i, std::uint32_t j, double d) {
+                                  final_inner =
+                                      std::min(final_inner, d / (spheres_[i].f + spheres_[j].f));
+                                });
+  }
   // Target reached: the radius scale is r~* exactly, so that phi = phi* (no pair is closer than
   // r~* (f_I + f_J) by more than the stopping tolerance).
   const double radius_scale = target_reached ? target_ : final_inner;

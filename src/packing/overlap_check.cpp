@@ -17,13 +17,13 @@ double max_relative_overlap(const std::vector<core::Vec3>& centres,
         fmt::format("max_relative_overlap: {} centres but {} radii", centres.size(), radii.size()));
   }
   if (centres.size() < 2) return 0.0;
-  const double largest = *std::max_element(radii.begin(), radii.end());
   double worst = 0.0;
-  grid::for_each_close_pair(centres, container.bounding_box(), container.periodic_axes(),
-                            2.0 * largest, [&](std::uint32_t i, std::uint32_t j, double d) {
-                              const double contact = radii[i] + radii[j];
-                              worst = std::max(worst, (contact - d) / contact);
-                            });
+  grid::for_each_contact_pair(centres, radii, container.bounding_box(),
+                              container.periodic_axes(),
+                              [&](std::uint32_t i, std::uint32_t j, double d) {
+                                const double contact = radii[i] + radii[j];
+                                worst = std::max(worst, (contact - d) / contact);
+                              });
   return worst;
 }
 

@@ -212,6 +212,45 @@ TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
   }
 }
 
+TEST_P(ClosePairCases, ForEachContactPairMatchesBruteForceForWideSizeRanges) {
+  // Sizes spread over a factor 20 (several size classes): every pair closer than the sum of its
+  // sizes exactly once, none farther. The largest size is c.cutoff / 2, as the search needs.
+  const GridCase c = GetParam();
+  const Aabb domain{{-0.5, 0.25, 2.0}, Vec3{-0.5, 0.25, 2.0} + c.edges};
+  RandomEngine engine = make_random_engine(404);
+  std::vector<Vec3> points;
+  std::vector<double> sizes;
+  for (std::size_t k = 0; k < c.count; ++k) {
+    points.push_back(random_point(engine, domain, c.spill));
+    // Mostly small, some large, a few of the largest size exactly.
+    const double u = uniform01(engine);
+    sizes.push_back(k % 50 == 0 ? 0.5 * c.cutoff : 0.5 * c.cutoff * (0.05 + 0.95 * u * u * u));
+  }
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> expected;
+  for (std::uint32_t i = 0; i < c.count; ++i) {
+    for (std::uint32_t j = i + 1; j < c.count; ++j) {
+      const double d = distance(points[i], points[j], domain, c.periodic);
+      if (d < sizes[i] + sizes[j]) expected[{i, j}] = d;
+    }
+  }
+  ASSERT_GT(expected.size(), 10u) << "test case too sparse to mean anything";
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> times;
+  pebblepack::grid::for_each_contact_pair(
+      points, sizes, domain, c.periodic, [&](std::uint32_t i, std::uint32_t j, double d) {
+        EXPECT_LT(i, j);
+        ++times[{i, j}];
+        const auto it = expected.find({i, j});
+        if (it == expected.end()) {
+          ADD_FAILURE() << "pair " << i << "," << j << " at " << d << " is not in contact range";
+        } else {
+          EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
+        }
+      });
+  for (const auto& [key, d] : expected) {
+    EXPECT_EQ(times[key], 1) << "pair " << key.first << "," << key.second << " at distance " << d;
+  }
+}
+
 /// Boxes both the stencil search and the close-pair search are checked on.
 const std::vector<GridCase> COMMON_CASES = {
     // Cubic periodic box, 10 cells per axis.
