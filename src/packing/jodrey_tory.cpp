@@ -235,8 +235,8 @@ class JodreyToryState {
         reach[axis] = static_cast<std::uint32_t>(
             std::max(1.0, std::ceil(widest / class_cell_width_[b][axis])));
       }
-      const std::uint32_t count =
-          gather_from_grid(grids_[b], reach, ref_x, ref_y, ref_z, widest * widest, kept);
+      const std::uint32_t count = gather_from_grid(grids_[b], reach, class_cell_width_[b],
+                                                   ref_x, ref_y, ref_z, widest * widest, kept);
       // The exact cutoff, and i itself (in its own cell) dropped.
       for (std::uint32_t c = kept; c < count; ++c) {
         const std::uint32_t j = candidates_[c];
@@ -250,8 +250,8 @@ class JodreyToryState {
   /// (ref_x, ref_y, ref_z) whose squared distance is below `widest2`, with that distance;
   /// returns the new count.
   std::uint32_t gather_from_grid(const ReferenceGrid& grid, std::array<std::uint32_t, 3> reach,
-                                 std::uint32_t ref_x, std::uint32_t ref_y, std::uint32_t ref_z,
-                                 double widest2, std::uint32_t count) {
+                                 const Vec3& cell_width, std::uint32_t ref_x, std::uint32_t ref_y,
+                                 std::uint32_t ref_z, double widest2, std::uint32_t count) {
     const Vec3 unit = unit32_;
 #if defined(__SSE2__)
     const __m128i ref_xxyy = _mm_setr_epi32(static_cast<int>(ref_x), static_cast<int>(ref_x),
@@ -262,8 +262,11 @@ class JodreyToryState {
     const __m128d unit_z = _mm_set1_pd(unit.z);
     const __m128d widest2_v = _mm_set1_pd(widest2);
 #endif
-    grid.for_each_cell_within(ref_x, ref_y, ref_z, reach, [&](const ReferenceEntry* e,
-                                                               const ReferenceEntry* last) {
+    // Blocks wider than 3^3 cells (a large sphere among small ones) are scanned as a ball.
+    const bool wide = reach[0] > 1 || reach[1] > 1 || reach[2] > 1;
+    const std::array<double, 3> width = {cell_width.x, cell_width.y, cell_width.z};
+    grid.for_each_cell_within(ref_x, ref_y, ref_z, reach, width, wide ? widest2 : 0.0,
+                              [&](const ReferenceEntry* e, const ReferenceEntry* last) {
       std::uint32_t n = count;
       const std::size_t room = n + static_cast<std::size_t>(last - e);
       if (room > candidates_.size()) {

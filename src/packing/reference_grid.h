@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
+#include <limits>
 #include <cstdint>
 #include <vector>
 
@@ -94,6 +96,16 @@ class ReferenceGrid {
   template <class F>
   void for_each_cell_within(std::uint32_t x, std::uint32_t y, std::uint32_t z,
                             std::array<std::uint32_t, 3> reach, F&& f) const {
+    for_each_cell_within(x, y, z, reach, {0.0, 0.0, 0.0}, 0.0, f);
+  }
+
+  /// As above, skipping the cells of the block that lie wholly farther than sqrt(distance2)
+  /// from every point of the query's own cell, given the cells' edge lengths `width` (so that a
+  /// wide block is scanned as a ball rather than a cube); width 0 skips none.
+  template <class F>
+  void for_each_cell_within(std::uint32_t x, std::uint32_t y, std::uint32_t z,
+                            std::array<std::uint32_t, 3> reach, std::array<double, 3> width,
+                            double distance2, F&& f) const {
     const std::array<std::uint32_t, 3> c = {axis_cell(x, 0), axis_cell(y, 1), axis_cell(z, 2)};
     std::array<std::uint32_t, 3> first;  // lowest cell, before wrapping (may be "negative")
     std::array<std::uint32_t, 3> count;
@@ -111,11 +123,33 @@ class ReferenceGrid {
       }
     }
     const auto wrap = [](std::uint32_t v, std::uint32_t n) { return v >= n ? v - n : v; };
+    // Lower bound of the distance along axis a to the k-th cell of the block: (|offset| - 1)
+    // cell widths, offset counted from the query's cell (0 where the block wraps onto itself).
+    std::array<std::int64_t, 3> offset0;  // offset of the block's first cell
+    for (int a = 0; a < 3; ++a) {
+      const bool all = periodic_[a] && count[a] == cells_[a];
+      offset0[a] = all || width[a] == 0.0
+                       ? std::numeric_limits<std::int64_t>::min()
+                       : (periodic_[a] ? -static_cast<std::int64_t>(reach[a])
+                                       : static_cast<std::int64_t>(first[a]) - c[a]);
+    }
+    const auto gap2 = [&](int a, std::uint32_t k) {
+      if (offset0[a] == std::numeric_limits<std::int64_t>::min()) return 0.0;
+      const std::int64_t o = offset0[a] + k;
+      const double cells_between = static_cast<double>(std::max<std::int64_t>(0, std::abs(o) - 1));
+      return cells_between * cells_between * width[a] * width[a];
+    };
+    const bool cull = distance2 > 0.0;
     for (std::uint32_t iz = 0; iz < count[2]; ++iz) {
+      const double gz = cull ? gap2(2, iz) : 0.0;
+      if (cull && gz >= distance2) continue;
       const std::uint32_t cz = wrap(first[2] + iz, cells_[2]);
       for (std::uint32_t iy = 0; iy < count[1]; ++iy) {
+        const double gyz = cull ? gz + gap2(1, iy) : 0.0;
+        if (cull && gyz >= distance2) continue;
         const std::uint32_t row = (cz * cells_[1] + wrap(first[1] + iy, cells_[1])) * cells_[0];
         for (std::uint32_t ix = 0; ix < count[0]; ++ix) {
+          if (cull && gyz + gap2(0, ix) >= distance2) continue;
           const std::uint32_t cell = row + wrap(first[0] + ix, cells_[0]);
           f(lists_.begin(cell), lists_.end(cell));
         }

@@ -205,6 +205,52 @@ TEST(ReferenceGrid, WiderBlocksFindEveryEntryWithinTheirReachOnce) {
   }
 }
 
+TEST(ReferenceGrid, BallScanFindsEveryEntryWithinItsRadiusOnce) {
+  // The cube of cells culled to a ball: given the cell widths (here in units of the axis span),
+  // every entry within the radius of the query is still visited, and exactly once.
+  for (const std::array<bool, 3> periodic :
+       {std::array<bool, 3>{true, true, true}, {false, true, false}}) {
+    const std::array<std::uint32_t, 3> cells = {17, 15, 13};
+    const std::array<double, 3> width = {1.0 / 17, 1.0 / 15, 1.0 / 13};
+    const std::array<std::uint32_t, 3> reach = {5, 5, 4};
+    const double radius = 0.29;  // below reach * width along every axis (5/17, 5/15, 4/13)
+    RandomEngine engine = make_random_engine(17, periodic[0]);
+    std::vector<ReferenceEntry> entries;
+    for (std::uint32_t i = 0; i < 3000; ++i) entries.push_back(random_mixed_entry(engine, i, periodic));
+    const ReferenceGrid grid(cells, entries, periodic);
+    std::size_t visited = 0;
+    std::size_t cube = 0;
+    for (int q = 0; q < 30; ++q) {
+      const ReferenceEntry query = random_mixed_entry(engine, 0, periodic);
+      std::map<std::uint32_t, int> seen;
+      grid.for_each_cell_within(query.x, query.y, query.z, reach, width, radius * radius,
+                                [&](const ReferenceEntry* e, const ReferenceEntry* last) {
+                                  for (; e != last; ++e) ++seen[e->item];
+                                });
+      grid.for_each_cell_within(query.x, query.y, query.z, reach,
+                                [&](const ReferenceEntry* e, const ReferenceEntry* last) {
+                                  cube += static_cast<std::size_t>(last - e);
+                                });
+      visited += seen.size();
+      for (const auto& [item, count] : seen) EXPECT_EQ(count, 1) << "item " << item;
+      const std::array<std::uint32_t, 3> qc = {query.x, query.y, query.z};
+      for (const ReferenceEntry& e : entries) {
+        const std::array<std::uint32_t, 3> pc = {e.x, e.y, e.z};
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const double s = periodic[a] ? axis_separation(qc[a], pc[a])
+                                       : (static_cast<double>(pc[a]) - qc[a]) / (UNITS / 4);
+          d2 += s * s;
+        }
+        if (d2 < radius * radius) {
+          EXPECT_EQ(seen.count(e.item), 1u) << "missed item " << e.item;
+        }
+      }
+    }
+    EXPECT_LT(visited, cube) << "the ball scan culled nothing";
+  }
+}
+
 TEST(ReferenceGrid, WalledAxisCellsSpanTheContainerAndClampOutside) {
   const ReferenceGrid grid({4, 1, 1}, {}, {false, true, true});
   const std::uint32_t first = ReferenceGrid::WALLED_FIRST;
