@@ -56,6 +56,8 @@ endif()
 
 add_library(pebblepack_io
   src/io/config.cpp
+  src/io/container_config.cpp
+  src/io/particles_config.cpp
   src/io/packing_csv.cpp
   src/io/summary_json.cpp
   src/io/diameters_file.cpp
