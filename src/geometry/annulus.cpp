@@ -83,16 +83,7 @@ double Annulus::signed_distance(const core::Vec3& point, core::Vec3* inward_norm
       distance = outer;
       normal = {-ex, -ey, 0.0};
     }
-    if (!periodic_z_) {
-      if (lower < distance) {
-        distance = lower;
-        normal = {0.0, 0.0, 1.0};
-      }
-      if (upper < distance) {
-        distance = upper;
-        normal = {0.0, 0.0, -1.0};
-      }
-    }
+    if (!periodic_z_) detail::nearer_end_plate(lower, upper, distance, normal);
     if (inward_normal != nullptr) *inward_normal = normal;
     return distance;
   }

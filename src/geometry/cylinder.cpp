@@ -59,14 +59,7 @@ double Cylinder::signed_distance(const core::Vec3& point, core::Vec3* inward_nor
     // Inside: the nearest of the three walls; ties go to the curved wall, then the bottom.
     double distance = side;
     core::Vec3 normal{-ex, -ey, 0.0};
-    if (lower < distance) {
-      distance = lower;
-      normal = {0.0, 0.0, 1.0};
-    }
-    if (upper < distance) {
-      distance = upper;
-      normal = {0.0, 0.0, -1.0};
-    }
+    detail::nearer_end_plate(lower, upper, distance, normal);
     if (inward_normal != nullptr) *inward_normal = normal;
     return distance;
   }

@@ -75,6 +75,20 @@ inline void move_to_radius(double& x, double& y, double ux, double uy, double ta
   }
 }
 
+/// Inside a cylinder or annulus with end plates at z = 0 and z = H: lowers `distance` to the
+/// nearer plate's (`lower` = z, `upper` = H - z) where that is nearer, `normal` following; ties
+/// keep the wall found before, then the bottom.
+inline void nearer_end_plate(double lower, double upper, double& distance, core::Vec3& normal) {
+  if (lower < distance) {
+    distance = lower;
+    normal = {0.0, 0.0, 1.0};
+  }
+  if (upper < distance) {
+    distance = upper;
+    normal = {0.0, 0.0, -1.0};
+  }
+}
+
 /// Outside a solid of revolution about the z axis (cylinder, annulus): minus the distance to
 /// its nearest point, which lies in the point's own half-plane through the axis; `radial` and
 /// `axial` are the displacements to that point along e_r = (ex, ey, 0) and along z, and
