@@ -17,6 +17,7 @@
 
 #include "pebblepack/core/random.h"
 #include "pebblepack/grid/close_pairs.h"
+#include "pebblepack/grid/size_class.h"
 #include "pebblepack/grid/verlet_lists.h"
 #include "pebblepack/packing/block_minimum.h"
 #include "pebblepack/packing/overlap_check.h"
@@ -152,8 +153,8 @@ class JodreyToryState {
  private:
   /// Centre of sphere i in the container's frame (engine units); along periodic axes within one
   /// period of the bounding box.
-  Vec3 position(std::uint32_t i) const {
-    const Sphere& s = spheres_[i];
+  Vec3 position(std::uint32_t i) const { return position(spheres_[i]); }
+  Vec3 position(const Sphere& s) const {
     return {origin_.x + static_cast<double>(s.x) * unit_.x,
             origin_.y + static_cast<double>(s.y) * unit_.y,
             origin_.z + static_cast<double>(s.z) * unit_.z};
@@ -161,9 +162,7 @@ class JodreyToryState {
   /// Step 3: shifts sphere s, if its outer sphere crosses a wall, into the interior along the
   /// wall's inward normal (paper section 4.1).
   void apply_walls(Sphere& s) const {
-    const Vec3 p = {origin_.x + static_cast<double>(s.x) * unit_.x,
-                    origin_.y + static_cast<double>(s.y) * unit_.y,
-                    origin_.z + static_cast<double>(s.z) * unit_.z};
+    const Vec3 p = position(s);
     const Vec3 q = container_->push_inside(p, s.f * outer_);
     if (q.x == p.x && q.y == p.y && q.z == p.z) return;
     const Vec3 shift = q - p;
@@ -181,16 +180,25 @@ class JodreyToryState {
     double& slack = wall_slack_[i];
     slack -= std::abs(moved) + wall_rounding_;
     Sphere& s = spheres_[i];
+    const double radius = s.f * outer_;
     if (slack > 0.0) {
 #ifndef NDEBUG
-      const Vec3 p = position(i);
-      const Vec3 q = container_->push_inside(p, s.f * outer_);
+      const Vec3 p = position(s);
+      const Vec3 q = container_->push_inside(p, radius);
       assert(q.x == p.x && q.y == p.y && q.z == p.z && "JodreyTory: wall slack is wrong");
 #endif
       return;
     }
-    apply_walls(s);
-    slack = container_->signed_distance(position(i), nullptr) - s.f * outer_ - wall_margin_;
+    // One query: a sphere that clears the walls (push_inside would return it unchanged) gets its
+    // new slack; one that crosses is pushed and then touches a wall, so slack 0 checks it again
+    // at its next move.
+    const double distance = container_->signed_distance(position(s), nullptr);
+    if (distance >= radius) {
+      slack = distance - radius - wall_margin_;
+    } else {
+      apply_walls(s);
+      slack = 0.0;
+    }
   }
   /// Minimum-image vector from sphere a to sphere b in engine units.
   Vec3 separation(const Sphere& a, const Sphere& b) const {
@@ -611,31 +619,30 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
 }
 
 void JodreyToryState::build_grids(const Vec3& edges) {
-  // Size classes: f in (2^-(c+1), 2^-c] is class c (so a class spans at most a factor 2),
-  // numbered from the largest spheres on; classes without spheres are left out.
+  // Size classes (grid::size_class: a class spans at most a factor 2 in f), numbered from the
+  // largest spheres on; classes without spheres are left out.
+  constexpr int CLASSES = grid::MAX_SIZE_CLASS + 1;
   const std::size_t n = spheres_.size();
-  std::array<int, 64> compact;
-  compact.fill(-1);
-  std::array<double, 64> largest{};
-  std::array<std::size_t, 64> members{};
-  std::vector<std::uint8_t> raw(n);
+  std::array<double, CLASSES> largest{};
+  std::array<std::size_t, CLASSES> members{};
+  size_class_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double f = spheres_[i].f;
-    const int c = std::min(63, static_cast<int>(std::floor(-std::log2(f) + 1e-12)));
-    raw[i] = static_cast<std::uint8_t>(std::max(0, c));
-    largest[raw[i]] = std::max(largest[raw[i]], f);
-    ++members[raw[i]];
+    const int c = grid::size_class(f, 1.0);
+    size_class_[i] = static_cast<std::uint8_t>(c);
+    largest[c] = std::max(largest[c], f);
+    ++members[c];
   }
+  std::array<std::uint8_t, CLASSES> compact{};
   class_size_factor_.clear();
   std::vector<std::size_t> class_members;
-  for (int c = 0; c < 64; ++c) {
+  for (int c = 0; c < CLASSES; ++c) {
     if (members[c] == 0) continue;
-    compact[c] = static_cast<int>(class_size_factor_.size());
+    compact[c] = static_cast<std::uint8_t>(class_size_factor_.size());
     class_size_factor_.push_back(largest[c]);
     class_members.push_back(members[c]);
   }
-  size_class_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) size_class_[i] = static_cast<std::uint8_t>(compact[raw[i]]);
+  for (std::uint8_t& c : size_class_) c = compact[c];
 
   // Each class's cells are at least its own pairs' reach wide, so that the 27 cells around a
   // sphere of the class hold all its candidates of the class; other classes' candidates are

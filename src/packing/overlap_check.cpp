@@ -9,13 +9,21 @@
 
 namespace pebblepack::packing {
 
+namespace {
+/// Throws std::invalid_argument unless there is one radius per centre.
+void require_one_radius_per_centre(const std::vector<core::Vec3>& centres,
+                                   const std::vector<double>& radii, const char* function) {
+  if (centres.size() != radii.size()) {
+    throw std::invalid_argument(
+        fmt::format("{}: {} centres but {} radii", function, centres.size(), radii.size()));
+  }
+}
+}  // namespace
+
 double max_relative_overlap(const std::vector<core::Vec3>& centres,
                             const std::vector<double>& radii,
                             const geometry::Container& container) {
-  if (centres.size() != radii.size()) {
-    throw std::invalid_argument(
-        fmt::format("max_relative_overlap: {} centres but {} radii", centres.size(), radii.size()));
-  }
+  require_one_radius_per_centre(centres, radii, "max_relative_overlap");
   if (centres.size() < 2) return 0.0;
   double worst = 0.0;
   grid::for_each_contact_pair(centres, radii, container.bounding_box(),
@@ -42,10 +50,7 @@ double verify_no_overlap(const std::vector<core::Vec3>& centres, const std::vect
 double max_relative_wall_overlap(const std::vector<core::Vec3>& centres,
                                  const std::vector<double>& radii,
                                  const geometry::Container& container) {
-  if (centres.size() != radii.size()) {
-    throw std::invalid_argument(fmt::format("max_relative_wall_overlap: {} centres but {} radii",
-                                            centres.size(), radii.size()));
-  }
+  require_one_radius_per_centre(centres, radii, "max_relative_wall_overlap");
   double worst = 0.0;
   for (std::size_t i = 0; i < centres.size(); ++i) {
     const double d = container.signed_distance(centres[i], nullptr);

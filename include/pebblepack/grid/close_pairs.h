@@ -9,6 +9,7 @@
 #include "pebblepack/core/aabb.h"
 #include "pebblepack/core/vec3.h"
 #include "pebblepack/grid/cell_grid.h"
+#include "pebblepack/grid/size_class.h"
 
 namespace pebblepack::grid {
 
@@ -50,13 +51,10 @@ void for_each_contact_pair(const std::vector<core::Vec3>& points, const std::vec
   const core::Vec3 edges = domain.extent();
   double largest = 0.0;
   for (double s : sizes) largest = std::max(largest, s);
-  // Class c holds sizes in (largest 2^-(c+1), largest 2^-c].
-  std::vector<std::uint8_t> size_class(n);
-  std::vector<std::vector<std::uint32_t>> members;
+  std::vector<std::vector<std::uint32_t>> members;  // the points of each size class
   for (std::uint32_t i = 0; i < n; ++i) {
-    const int c = std::clamp(static_cast<int>(std::floor(-std::log2(sizes[i] / largest))), 0, 63);
-    size_class[i] = static_cast<std::uint8_t>(c);
-    if (members.size() <= static_cast<std::size_t>(c)) members.resize(c + 1);
+    const auto c = static_cast<std::size_t>(size_class(sizes[i], largest));
+    if (members.size() <= c) members.resize(c + 1);
     members[c].push_back(i);
   }
   const auto visit = [&](std::uint32_t i, std::uint32_t j) {
