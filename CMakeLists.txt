@@ -54,6 +54,31 @@ if(PEBBLEPACK_NATIVE)
   target_compile_options(pebblepack PRIVATE -march=native)
 endif()
 
+# Structure analyses (DESIGN.md section 3): threads from g++'s OpenMP, radical Voronoi cells
+# from voro++ (Debian's voro++-dev ships no CMake config, DEPENDENCIES.md).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
+add_library(voro::voro UNKNOWN IMPORTED)
+set_target_properties(voro::voro PROPERTIES IMPORTED_LOCATION "${VORO_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${VORO_INCLUDE_DIR}")
+
+add_library(pebblepack_analysis
+  src/analysis/spheres.cpp
+  src/analysis/packing_fraction_profile.cpp
+  src/analysis/coordination.cpp
+  src/analysis/pair_correlation.cpp
+  src/analysis/bond_order.cpp
+  src/analysis/voronoi.cpp
+  src/analysis/sections.cpp
+)
+add_library(pebblepack::analysis ALIAS pebblepack_analysis)
+target_link_libraries(pebblepack_analysis PUBLIC pebblepack PRIVATE OpenMP::OpenMP_CXX voro::voro
+                      pebblepack_warnings)
+if(PEBBLEPACK_NATIVE)
+  target_compile_options(pebblepack_analysis PRIVATE -march=native)
+endif()
+
 add_library(pebblepack_io
   src/io/config.cpp
   src/io/container_config.cpp

@@ -31,3 +31,4 @@ target_include_directories(test_debug_self_check PRIVATE ${PROJECT_SOURCE_DIR}/i
 target_compile_options(test_debug_self_check PRIVATE -UNDEBUG)
 target_link_libraries(test_debug_self_check PRIVATE fmt::fmt GTest::gtest_main pebblepack_warnings)
 gtest_discover_tests(test_debug_self_check DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+add_subdirectory(analysis)

@@ -1,0 +1,1 @@
+// placeholder: implemented by the analysis work in progress

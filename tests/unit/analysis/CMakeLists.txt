@@ -1,0 +1,7 @@
+pebblepack_add_test(test_profiles SOURCES test_packing_fraction_profile.cpp
+                    LIBS pebblepack_analysis)
+pebblepack_add_test(test_neighbour_analyses
+  SOURCES test_coordination.cpp test_pair_correlation.cpp test_bond_order.cpp
+  LIBS pebblepack_analysis)
+pebblepack_add_test(test_voronoi SOURCES test_voronoi.cpp test_sections.cpp
+                    LIBS pebblepack_analysis)
