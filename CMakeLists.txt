@@ -65,6 +65,8 @@ set_target_properties(voro::voro PROPERTIES IMPORTED_LOCATION "${VORO_LIBRARY}"
 
 add_library(pebblepack_analysis
   src/analysis/spheres.cpp
+  src/analysis/histogram.cpp
+  src/analysis/analysis.cpp
   src/analysis/packing_fraction_profile.cpp
   src/analysis/coordination.cpp
   src/analysis/pair_correlation.cpp
@@ -82,21 +84,28 @@ endif()
 add_library(pebblepack_io
   src/io/config.cpp
   src/io/container_config.cpp
+  src/io/analysis_config.cpp
   src/io/particles_config.cpp
   src/io/packing_csv.cpp
   src/io/summary_json.cpp
+  src/io/json_writer.cpp
+  src/io/analysis_output.cpp
   src/io/diameters_file.cpp
   src/io/sieve_table.cpp
   src/io/atomic_file.cpp
   src/io/stl_reader.cpp
 )
 add_library(pebblepack::io ALIAS pebblepack_io)
-target_link_libraries(pebblepack_io PUBLIC pebblepack tomlplusplus::tomlplusplus
+target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlplusplus::tomlplusplus
                       PRIVATE pebblepack_warnings)
 
-add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp)
+add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
+               apps/pebblepack/figures.cpp)
 set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
 target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
+# The figures package (python/pebblepack) is run from the source tree.
+target_compile_definitions(pebblepack_cli PRIVATE
+                           PEBBLEPACK_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
 
 if(PEBBLEPACK_BUILD_TESTS)
   enable_testing()

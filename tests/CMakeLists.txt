@@ -19,3 +19,9 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(validation)
 add_subdirectory(cli)
+
+# The figures package (python/pebblepack) with Debian's interpreter, which has matplotlib.
+add_test(NAME python_figures
+         COMMAND /usr/bin/python3 -m unittest discover -s tests
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/python)
+set_tests_properties(python_figures PROPERTIES TIMEOUT 300)

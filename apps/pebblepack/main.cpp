@@ -14,15 +14,19 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "pebblepack/analysis/analysis.h"
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
+#include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/geometry/sphere.h"
+#include "pebblepack/io/analysis_output.h"
 #include "pebblepack/io/atomic_file.h"
 #include "pebblepack/io/config.h"
 #include "pebblepack/io/packing_csv.h"
 #include "pebblepack/io/summary_json.h"
 #include "pebblepack/packing/jodrey_tory.h"
+#include "figures.h"
 #include "progress_bar.h"
 
 namespace {
@@ -42,6 +46,16 @@ struct PackOptions {
   std::string output;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool no_analysis = false;
+};
+
+struct AnalyzeOptions {
+  std::string packing;
+  std::string config;
+  std::string output;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  bool no_figures = false;
 };
 
 CLI::App* add_pack_command(CLI::App& app, PackOptions& options) {
@@ -52,11 +66,37 @@ CLI::App* add_pack_command(CLI::App& app, PackOptions& options) {
       ->type_name("SECTION.KEY=VALUE")
       ->allow_extra_args(false);
   pack->add_flag("-q,--quiet", options.quiet, "Print nothing unless there is an error");
+  pack->add_flag("--no-analysis", options.no_analysis,
+                 "Do not analyse the packing (same as analysis.enabled = false)");
   pack->footer(
-      "Writes DIR/packing.csv and DIR/summary.json. Config keys: see README.md.\n"
+      "Writes DIR/packing.csv and DIR/summary.json, and the structure analysis with its figures\n"
+      "in DIR/analysis (docs/analysis.md). Config keys: see README.md.\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input (config, files, command line),\n"
       "3 target packing fraction not reached (the best packing found is written).");
   return pack;
+}
+
+CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& options) {
+  CLI::App* analyze = app.add_subcommand(
+      "analyze", "Analyse the structure of a packing: profiles, coordination, g(r), order, cells");
+  analyze->add_option("packing", options.packing, "Packing CSV (columns x, y, z, r or diameter)")
+      ->required();
+  analyze->add_option("-c,--config", options.config,
+                      "TOML config giving the [container] (and [analysis] options)")
+      ->required();
+  analyze->add_option("-o,--output", options.output,
+                      "Output directory (default: 'analysis' beside the packing)");
+  analyze->add_option("--set", options.overrides, "Override a config key, e.g. analysis.bin_width=1e-4")
+      ->type_name("SECTION.KEY=VALUE")
+      ->allow_extra_args(false);
+  analyze->add_flag("--no-figures", options.no_figures,
+                    "Write the numbers only (same as analysis.figures = false)");
+  analyze->add_flag("-q,--quiet", options.quiet, "Print nothing unless there is an error");
+  analyze->footer(
+      "Writes DIR/analysis.json, one CSV per profile and histogram, and DIR/figures (PNG, SVG).\n"
+      "A periodic_box takes its edges from the summary.json beside the packing.\n"
+      "Exit codes: 0 success, 1 internal error, 2 bad input.");
+  return analyze;
 }
 
 /// " (periodic in x, y)" for the periodic axes of a walled container, "" if none.
@@ -122,6 +162,57 @@ void print_summary(const io::PackConfig& config, const packing::Packing& result,
   }
 }
 
+/// Analyses `spheres` in `container`, writes the results into `directory` (created if missing;
+/// nothing is left there on failure) and draws the figures if `figures`. Prints a summary unless
+/// `quiet`; a failure to draw the figures is a warning, the numbers stand.
+void analyze_and_write(const analysis::Spheres& spheres, const geometry::Container& container,
+                       const io::AnalysisConfig& config, const io::ContainerConfig& container_config,
+                       const fs::path& directory, const std::vector<std::int64_t>& ids,
+                       bool figures, bool quiet) {
+  const analysis::Analysis result = analysis::analyze(spheres, container, config.parameters);
+  const io::OutputDirectory created = io::prepare_output_directory(directory);
+  std::vector<fs::path> files;
+  try {
+    files = io::write_analysis(directory, spheres, result, config, container, container_config, ids);
+  } catch (...) {
+    io::remove_created_directories(created);
+    throw;
+  }
+  std::string figure_problem;
+  if (figures) figure_problem = cli::draw_figures(directory);
+  if (!figure_problem.empty()) fmt::print(stderr, "warning: figures not drawn: {}\n", figure_problem);
+  if (quiet) return;
+  fmt::print("analysed {} spheres\n", result.sphere_count);
+  fmt::print("  packing fraction  {:.5f}\n", result.packing_fraction);
+  fmt::print("  coordination      {:.3f} (mean over {} interior spheres, contact shell {:g})\n",
+             result.coordination.mean, result.coordination.interior_count,
+             config.parameters.coordination.contact_shell);
+  fmt::print("  Q6, mean q6       {:.4f}, {:.4f}\n", result.bond_order.global_q6,
+             result.bond_order.mean_q6);
+  for (const std::string& note : result.notes) fmt::print("  note: {}\n", note);
+  fmt::print("  wrote             {} ({} files){}\n", directory.string(), files.size(),
+             figures && figure_problem.empty() ? ", figures in figures/" : "");
+}
+
+int run_analyze(const AnalyzeOptions& options) {
+  const io::AnalyzeConfig config = io::read_analyze_config(options.config, options.overrides);
+  const fs::path packing_path = options.packing;
+  io::PackingCsv csv = io::read_packing_csv(packing_path);
+  analysis::Spheres spheres{std::move(csv.centres), std::move(csv.radii)};
+  std::unique_ptr<geometry::Container> periodic_box;
+  const geometry::Container* container = config.container.container.get();
+  if (container->scales_with_packing()) {
+    periodic_box = std::make_unique<geometry::PeriodicBox>(
+        io::read_summary_box_edges(packing_path.parent_path() / "summary.json"));
+    container = periodic_box.get();
+  }
+  const fs::path directory =
+      options.output.empty() ? packing_path.parent_path() / "analysis" : fs::path(options.output);
+  analyze_and_write(spheres, *container, config.analysis, config.container, directory, csv.ids,
+                    config.analysis.figures && !options.no_figures, options.quiet);
+  return EXIT_OK;
+}
+
 int run_pack(const PackOptions& options) {
   io::PackConfig config = io::read_pack_config(options.config, options.overrides);
   if (!options.output.empty()) config.output_directory = options.output;
@@ -151,6 +242,17 @@ int run_pack(const PackOptions& options) {
     io::remove_created_directories(directory);
     throw;
   }
+  if (config.analysis.enabled && !options.no_analysis) {
+    // The container as packed: a periodic box at its final edges, a fixed one as given.
+    const geometry::PeriodicBox final_box(result.box_edges);
+    const geometry::Container& container = config.container.container->scales_with_packing()
+                                               ? final_box
+                                               : *config.container.container;
+    const analysis::Spheres spheres{result.centres, result.radii};
+    analyze_and_write(spheres, container, config.analysis, config.container,
+                      config.output_directory / "analysis", {}, config.analysis.figures,
+                      options.quiet);
+  }
   if (result.status == packing::PackingStatus::not_reached) {
     fmt::print(stderr,
                "pebblepack: target packing fraction {:.6g} not reached (best {:.4f} after {} "
@@ -179,7 +281,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "pebblepack " PEBBLEPACK_VERSION);
   app.require_subcommand(1);
   PackOptions pack_options;
-  add_pack_command(app, pack_options);
+  CLI::App* pack = add_pack_command(app, pack_options);
+  AnalyzeOptions analyze_options;
+  add_analyze_command(app, analyze_options);
 
   try {
     app.parse(argc, argv);
@@ -190,7 +294,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    return run_pack(pack_options);
+    return pack->parsed() ? run_pack(pack_options) : run_analyze(analyze_options);
   } catch (const std::invalid_argument& e) {
     return report_error(EXIT_BAD_INPUT, e.what());
   } catch (const fs::filesystem_error& e) {

@@ -60,6 +60,21 @@ const std::vector<SectionSpec>& schema() {
         {"move_exponent", ""},
         {"seed", ""},
         {"target_packing_fraction", ""}}},
+      {"analysis",
+       {{"enabled", ""},
+        {"figures", ""},
+        {"bin_width", ""},
+        {"contact_shell", ""},
+        {"interior_wall_distance", ""},
+        {"pair_correlation_max_distance", ""},
+        {"pair_correlation_bin_width", ""},
+        {"bond_order_neighbours", ""},
+        {"bond_order_cutoff", ""},
+        {"bond_order_nearest", ""},
+        {"voronoi", ""},
+        {"section_heights", ""},
+        {"q6_bin_width", ""},
+        {"local_packing_fraction_bin_width", ""}}},
       {"output",
        {{"directory", ""},
         {"formats", "is not supported yet (packing.csv and summary.json are always written)"}}},
@@ -278,6 +293,7 @@ PackConfig ConfigReader::read() {
         core::make_random_engine(config.jodrey_tory.seed, SIZE_DISTRIBUTION_STREAM);
     config.diameters = sample(engine);
   }
+  config.analysis = read_analysis();
   if (const toml::node* n = find("output", "directory")) {
     const std::string dir = string_value("output.directory", *n);
     if (dir.empty()) fail("output.directory", n, "output.directory must not be empty");
@@ -383,6 +399,11 @@ std::string ConfigReader::string_value(const std::string& full, const toml::node
   fail(full, &n, fmt::format("{} must be a string (got {}, {})", full, show(n), type_name(n)));
 }
 
+bool ConfigReader::bool_value(const std::string& full, const toml::node& n) const {
+  if (const auto* b = n.as_boolean()) return b->get();
+  fail(full, &n, fmt::format("{} must be true or false (got {}, {})", full, show(n), type_name(n)));
+}
+
 std::vector<double> ConfigReader::numbers_array(const std::string& full,
                                                 const toml::node& n) const {
   const toml::array* a = n.as_array();
@@ -472,24 +493,23 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+namespace {
+detail::ConfigReader make_reader(std::string_view text, const fs::path& source,
+                                 const std::vector<std::string>& overrides);
+}  // namespace
+
 PackConfig parse_pack_config(std::string_view text, const fs::path& source,
                              const std::vector<std::string>& overrides) {
-  toml::table table;
-  try {
-    table = toml::parse(text, source.string());
-  } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(fmt::format("config '{}' line {}, column {}: {}", source.string(),
-                                            e.source().begin.line, e.source().begin.column,
-                                            e.description()));
-  }
-  detail::ConfigReader reader(std::move(table), source);
-  for (const std::string& o : overrides) reader.apply(o);
+  detail::ConfigReader reader = make_reader(text, source, overrides);
   PackConfig config = reader.read();
   config.overrides = overrides;
   return config;
 }
 
-PackConfig read_pack_config(const fs::path& path, const std::vector<std::string>& overrides) {
+namespace {
+
+/// The text of the config file `path`.
+std::string read_config_text(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     throw std::invalid_argument(
@@ -505,7 +525,37 @@ PackConfig read_pack_config(const fs::path& path, const std::vector<std::string>
   if (in.bad()) {
     throw std::invalid_argument(fmt::format("config '{}': read error", path.string()));
   }
-  return parse_pack_config(text.str(), path, overrides);
+  return text.str();
+}
+
+/// The reader of config text `text` from `source` with `overrides` applied.
+detail::ConfigReader make_reader(std::string_view text, const fs::path& source,
+                                 const std::vector<std::string>& overrides) {
+  toml::table table;
+  try {
+    table = toml::parse(text, source.string());
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(fmt::format("config '{}' line {}, column {}: {}", source.string(),
+                                            e.source().begin.line, e.source().begin.column,
+                                            e.description()));
+  }
+  detail::ConfigReader reader(std::move(table), source);
+  for (const std::string& o : overrides) reader.apply(o);
+  return reader;
+}
+
+}  // namespace
+
+PackConfig read_pack_config(const fs::path& path, const std::vector<std::string>& overrides) {
+  return parse_pack_config(read_config_text(path), path, overrides);
+}
+
+AnalyzeConfig read_analyze_config(const fs::path& path,
+                                  const std::vector<std::string>& overrides) {
+  detail::ConfigReader reader = make_reader(read_config_text(path), path, overrides);
+  AnalyzeConfig config = reader.read_for_analysis();
+  config.overrides = overrides;
+  return config;
 }
 
 }  // namespace pebblepack::io

@@ -83,6 +83,9 @@ class ConfigReader {
   /// The validated config.
   PackConfig read();
 
+  /// The validated [container] and [analysis] sections (all key names checked).
+  AnalyzeConfig read_for_analysis();
+
  private:
   // config.cpp: placing errors, names, typed access, [jodrey_tory].
 
@@ -109,6 +112,7 @@ class ConfigReader {
   std::int64_t integer_value(const std::string& full, const toml::node& n,
                              std::string_view expected = "an integer") const;
   std::string string_value(const std::string& full, const toml::node& n) const;
+  bool bool_value(const std::string& full, const toml::node& n) const;
 
   /// A non-empty array of numbers.
   std::vector<double> numbers_array(const std::string& full, const toml::node& n) const;
@@ -119,6 +123,16 @@ class ConfigReader {
 
   /// Reads [jodrey_tory]: the algorithm parameters, validated.
   packing::JodreyToryParameters read_jodrey_tory() const;
+
+  // analysis_config.cpp: [analysis].
+
+  /// Reads [analysis]: the analyses' parameters, validated.
+  AnalysisConfig read_analysis() const;
+
+  /// analysis.`key` as a finite number satisfying `ok`, described by `rule` in messages.
+  template <class Ok>
+  std::optional<double> analysis_number(std::string_view key, std::string_view rule,
+                                        const Ok& ok) const;
 
   // container_config.cpp: [container].
 

@@ -1,6 +1,10 @@
 #include "pebblepack/io/summary_json.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -19,115 +23,13 @@
 #include "pebblepack/psd/distribution_summary.h"
 #include "pebblepack/psd/size_distribution.h"
 
+#include "json_writer.h"
+
 namespace pebblepack::io {
 
 namespace {
 
-/// A minimal JSON emitter: objects one member per line, arrays on one line. The caller is
-/// trusted to nest correctly (this file is its only user).
-class JsonWriter {
- public:
-  void begin_object() { open('{'); }
-  void end_object() { close('}'); }
-  void begin_array() { open('['); }
-  void end_array() { close(']'); }
-
-  void key(std::string_view name) {
-    separate();
-    text_ += json_string(name);
-    text_ += ": ";
-    after_key_ = true;
-  }
-
-  void value(std::string_view s) {
-    separate();
-    text_ += json_string(s);
-  }
-  void value(const char* s) { value(std::string_view(s)); }
-  void value(std::uint64_t n) {
-    separate();
-    fmt::format_to(std::back_inserter(text_), "{}", n);
-  }
-  void value(double x, std::string_view name) {
-    if (!std::isfinite(x)) {
-      throw std::domain_error(fmt::format("summary.json: {} is not finite ({})", name, x));
-    }
-    separate();
-    fmt::format_to(std::back_inserter(text_), "{:.17g}", x);
-  }
-
-  void member(std::string_view name, std::string_view s) {
-    key(name);
-    value(s);
-  }
-  void member(std::string_view name, std::uint64_t n) {
-    key(name);
-    value(n);
-  }
-  void member(std::string_view name, double x) {
-    key(name);
-    value(x, name);
-  }
-  void member(std::string_view name, const std::vector<double>& xs) {
-    key(name);
-    begin_array();
-    for (double x : xs) value(x, name);
-    end_array();
-  }
-  void member(std::string_view name, const std::vector<std::string>& ss) {
-    key(name);
-    begin_array();
-    for (const std::string& s : ss) value(s);
-    end_array();
-  }
-  void member(std::string_view name, const std::vector<std::size_t>& ns) {
-    key(name);
-    begin_array();
-    for (std::size_t n : ns) value(static_cast<std::uint64_t>(n));
-    end_array();
-  }
-
-  /// The document, with a final newline.
-  std::string finish() { return text_ + "\n"; }
-
- private:
-  struct Level {
-    bool object;
-    bool empty = true;
-  };
-
-  void open(char bracket) {
-    separate();
-    text_ += bracket;
-    levels_.push_back({bracket == '{'});
-  }
-  void close(char bracket) {
-    const Level level = levels_.back();
-    levels_.pop_back();
-    if (level.object && !level.empty) newline();
-    text_ += bracket;
-  }
-  /// Puts the comma and line break (objects) or space (arrays) before the next item.
-  void separate() {
-    if (after_key_) {
-      after_key_ = false;
-      return;
-    }
-    if (levels_.empty()) return;
-    Level& level = levels_.back();
-    if (!level.empty) text_ += level.object ? "," : ", ";
-    if (level.object) newline();
-    level.empty = false;
-  }
-  void newline() {
-    text_ += '\n';
-    text_.append(2 * levels_.size(), ' ');
-  }
-
-  std::string text_;
-  std::vector<Level> levels_;
-  bool after_key_ = false;
-};
+using detail::JsonWriter;
 
 /// Length of the valid UTF-8 sequence starting at `s[i]`, or 0 if it is not valid.
 std::size_t utf8_length(std::string_view s, std::size_t i) {
@@ -154,53 +56,6 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   if (lead == 0xF0 && second < 0x90) return 0;
   if (lead == 0xF4 && second > 0x8F) return 0;
   return length;
-}
-
-/// Names of the periodic axes of `container`, e.g. ["x", "y"].
-std::vector<std::string> periodic_names(const geometry::Container& container) {
-  std::vector<std::string> names;
-  const std::array<bool, 3> axes = container.periodic_axes();
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (axes[i]) names.emplace_back(1, static_cast<char>('x' + i));
-  }
-  return names;
-}
-
-/// inputs.container: the shape, its keys as given and its volume. A periodic box gets its final
-/// edges instead (it is dimensionless while packing).
-void write_container(JsonWriter& json, const ContainerConfig& config,
-                     const packing::Packing& packing) {
-  json.key("container");
-  json.begin_object();
-  json.member("shape", config.shape);
-  const geometry::Container* c = config.container.get();
-  if (!c || c->scales_with_packing()) {
-    json.member("box_edges",
-                std::vector<double>{packing.box_edges.x, packing.box_edges.y, packing.box_edges.z});
-    json.end_object();
-    return;
-  }
-  if (const auto* box = dynamic_cast<const geometry::Box*>(c)) {
-    json.member("size", std::vector<double>{box->edges().x, box->edges().y, box->edges().z});
-    json.member("periodic", periodic_names(*c));
-  } else if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(c)) {
-    json.member("radius", cylinder->radius());
-    json.member("height", cylinder->height());
-    json.member("periodic", periodic_names(*c));
-  } else if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(c)) {
-    json.member("inner_radius", annulus->inner_radius());
-    json.member("outer_radius", annulus->outer_radius());
-    json.member("height", annulus->height());
-    json.member("periodic", periodic_names(*c));
-  } else if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(c)) {
-    json.member("radius", sphere->radius());
-  } else if (const auto* mesh = dynamic_cast<const geometry::TriangleMesh*>(c)) {
-    json.member("file", config.file.string());
-    json.member("scale", config.scale);
-    json.member("faces", static_cast<std::uint64_t>(mesh->faces().size()));
-  }
-  json.member("volume", c->volume());
-  json.end_object();
 }
 
 /// inputs.size_distribution: the kind, the count and the parameters as given.
@@ -338,7 +193,7 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
     return std::vector<double>{packing.box_edges.x, packing.box_edges.y, packing.box_edges.z};
   };
 
-  JsonWriter json;
+  JsonWriter json("summary.json");
   json.begin_object();
   json.member("pebblepack_version", PEBBLEPACK_VERSION);
 
@@ -349,7 +204,8 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   json.begin_array();
   for (const std::string& o : config.overrides) json.value(o);
   json.end_array();
-  write_container(json, config.container, packing);
+  // A periodic box is dimensionless while packing: its echo gives the final edges.
+  detail::write_container(json, *config.container.container, config.container, &packing.box_edges);
   write_size_distribution(json, config);
   json.member("contraction_rate", config.jodrey_tory.contraction_rate);
   json.member("move_exponent", static_cast<std::uint64_t>(config.jodrey_tory.move_exponent));
@@ -383,6 +239,35 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
 
   const std::string text = json.finish();
   out.write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
+core::Vec3 read_summary_box_edges(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument(fmt::format(
+        "summary '{}': cannot open ({}); a periodic box's edges come from the summary.json "
+        "written beside its packing", path.string(), std::strerror(errno)));
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  // The last top-level "box_edges" (the container echo in inputs holds the same edges).
+  const std::size_t at = text.rfind("\"box_edges\"");
+  core::Vec3 edges;
+  bool ok = at != std::string::npos;
+  if (ok) {
+    std::istringstream numbers(text.substr(text.find('[', at) + 1));
+    char comma = 0;
+    numbers >> edges.x >> comma >> edges.y >> comma >> edges.z;
+    ok = static_cast<bool>(numbers);
+    for (int a = 0; a < 3; ++a) ok = ok && std::isfinite(edges[a]) && edges[a] > 0.0;
+  }
+  if (!ok) {
+    throw std::invalid_argument(fmt::format(
+        "summary '{}': box_edges must be three numbers > 0 (not found or invalid)",
+        path.string()));
+  }
+  return edges;
 }
 
 void write_summary_json(const std::filesystem::path& path, const PackConfig& config,

@@ -1,2 +1,2 @@
-pebblepack_add_test(test_cli SOURCES test_cli.cpp LIBS pebblepack_io GTest::gmock)
+pebblepack_add_test(test_cli SOURCES test_cli.cpp test_cli_analysis.cpp LIBS pebblepack_io GTest::gmock)
 add_dependencies(test_cli pebblepack_cli)

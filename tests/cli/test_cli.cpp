@@ -17,94 +17,18 @@
 #include <vector>
 
 #include "pebblepack/io/packing_csv.h"
+#include "sandbox.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using pebblepack::test::PYTHON;
+using pebblepack::test::quote;
+using pebblepack::test::read_text;
+using pebblepack::test::RunResult;
+using pebblepack::test::Sandbox;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-const char* const PYTHON = "/usr/bin/python3";
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string quote(const std::string& arg) {
-  std::string quoted = "'";
-  for (char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-/// What one run of the executable did.
-struct RunResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-/// A fresh folder `work/` to run the executable in; stdout and stderr go beside it, so that
-/// `work/` holds only what the test and the executable put there.
-class Sandbox {
- public:
-  Sandbox() {
-    std::string pattern = fs::temp_directory_path() / "pebblepack-cli-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    root_ = pattern;
-    fs::create_directory(work());
-  }
-  ~Sandbox() {
-    std::error_code ignored;
-    fs::remove_all(root_, ignored);
-  }
-  Sandbox(const Sandbox&) = delete;
-  Sandbox& operator=(const Sandbox&) = delete;
-
-  fs::path work() const { return root_ / "work"; }
-  /// The folder holding `work/`, for the test's own files.
-  fs::path root() const { return root_; }
-
-  void write(const std::string& name, const std::string& content) const {
-    std::ofstream(work() / name, std::ios::binary) << content;
-  }
-
-  RunResult run(const std::vector<std::string>& args) const {
-    // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
-    std::string command = "cd ";
-    command += quote(work().string());
-    command += " && env -u CI ";
-    command += quote(PEBBLEPACK_CLI);
-    for (const std::string& a : args) {
-      command += ' ';
-      command += quote(a);
-    }
-    command += " >";
-    command += quote((root_ / "stdout").string());
-    command += " 2>";
-    command += quote((root_ / "stderr").string());
-    command += " </dev/null";
-    const int status = std::system(command.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(root_ / "stdout");
-    r.err = read_text(root_ / "stderr");
-    return r;
-  }
-
-  /// Names of everything inside `work/`, recursively, relative and sorted.
-  std::vector<std::string> contents() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::recursive_directory_iterator(work())) {
-      names.push_back(fs::relative(e.path(), work()).string());
-    }
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path root_;
-};
 
 const std::string SMALL = R"([container]
 shape = "periodic_box"

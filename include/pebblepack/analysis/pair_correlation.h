@@ -33,4 +33,12 @@ struct PairCorrelation {
 PairCorrelation pair_correlation(const Spheres& spheres, const geometry::Container& container,
                                  const PairCorrelationParameters& parameters);
 
+/// Fraction of the sphere (surface) of `radius` (> 0) about `centre` that lies inside
+/// `container`: the quadrature of the g(r) edge correction, 512 spherical-Fibonacci directions
+/// about the inward normal of the wall nearest `centre`: exact to 1/512 where one flat wall or a
+/// sphere container cuts the sphere, within 0.0075 at curved walls, edges and corners. 1 when
+/// the sphere clears every wall.
+double shell_inside_fraction(const geometry::Container& container, const core::Vec3& centre,
+                             double radius);
+
 }  // namespace pebblepack::analysis

@@ -18,6 +18,11 @@ struct Voronoi {
   bool exact_walls = true;
 };
 
+/// Curved walls (cylinder, annulus outer wall, sphere) and mesh walls: each cell is cut by
+/// tangent planes of the wall until none of its vertices lies more than this many mean sphere
+/// diameters (the mean spacing where all radii are zero) outside it.
+inline constexpr double VORONOI_WALL_TOLERANCE = 1e-3;
+
 /// The tessellation; throws std::invalid_argument if a centre lies outside the container.
 Voronoi voronoi(const Spheres& spheres, const geometry::Container& container);
 

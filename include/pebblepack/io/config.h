@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pebblepack/analysis/analysis.h"
 #include "pebblepack/geometry/container.h"
 #include "pebblepack/packing/jodrey_tory_parameters.h"
 
@@ -61,6 +62,14 @@ struct SizeDistributionConfig {
   double requested_packing_fraction = 0.0;
 };
 
+/// The `[analysis]` section: what `pebblepack analyze` computes, and whether `pack` analyses its
+/// result (docs/analysis.md).
+struct AnalysisConfig {
+  bool enabled = true;  ///< analysis.enabled: `pack` analyses the packing it writes
+  bool figures = true;  ///< analysis.figures: draw the PNG and SVG figures (Python, matplotlib)
+  analysis::AnalysisParameters parameters;  ///< validated
+};
+
 /// A validated `pebblepack pack` configuration (TOML file plus `--set` overrides).
 struct PackConfig {
   std::filesystem::path source;                    ///< the config file read
@@ -69,6 +78,7 @@ struct PackConfig {
   SizeDistributionConfig size_distribution;        ///< what the diameters were made from
   std::vector<double> diameters;                   ///< physical diameter of every sphere, in order
   packing::JodreyToryParameters jodrey_tory;       ///< algorithm parameters (validated)
+  AnalysisConfig analysis;                         ///< the [analysis] section
   std::filesystem::path output_directory = "out";  ///< relative to the working directory
 };
 
@@ -88,6 +98,21 @@ PackConfig read_pack_config(const std::filesystem::path& path,
 /// its folder anchors relative paths.
 PackConfig parse_pack_config(std::string_view text, const std::filesystem::path& source,
                              const std::vector<std::string>& overrides = {});
+
+/// The configuration `pebblepack analyze` needs: the container and the [analysis] section.
+struct AnalyzeConfig {
+  std::filesystem::path source;        ///< the config file read
+  std::vector<std::string> overrides;  ///< the `--set` texts applied
+  ContainerConfig container;           ///< container specification
+  AnalysisConfig analysis;             ///< the [analysis] section
+};
+
+/// Reads the [container] and [analysis] sections of the TOML file `path` with `overrides`, for
+/// analysing a packing made before or elsewhere. Every section's key names are checked as for
+/// read_pack_config; [particles], [jodrey_tory] and [output] are not needed and not read.
+/// Throws std::invalid_argument naming the file, key, rule and offending value.
+AnalyzeConfig read_analyze_config(const std::filesystem::path& path,
+                                  const std::vector<std::string>& overrides = {});
 
 /// Levenshtein edit distance between `a` and `b` (insertions, deletions, substitutions).
 std::size_t edit_distance(std::string_view a, std::string_view b);

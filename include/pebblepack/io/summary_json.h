@@ -24,6 +24,11 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
 void write_summary_json(const std::filesystem::path& path, const PackConfig& config,
                         const packing::Packing& packing, double wall_seconds);
 
+/// The final box edges ("box_edges") recorded in the summary.json file `path`, for analysing a
+/// periodic-box packing, whose size follows from the run. Throws std::invalid_argument naming
+/// the file when it cannot be read or holds no valid box_edges.
+core::Vec3 read_summary_box_edges(const std::filesystem::path& path);
+
 /// `text` as a JSON string literal, quotes included: `"`, `\` and control characters escaped,
 /// invalid UTF-8 bytes replaced by U+FFFD.
 std::string json_string(std::string_view text);

@@ -5,3 +5,5 @@ pebblepack_add_test(test_neighbour_analyses
   LIBS pebblepack_analysis)
 pebblepack_add_test(test_voronoi SOURCES test_voronoi.cpp test_sections.cpp
                     LIBS pebblepack_analysis)
+pebblepack_add_test(test_analysis SOURCES test_histogram.cpp test_analysis.cpp
+                    LIBS pebblepack_analysis)
