@@ -52,7 +52,8 @@ def run_one(pebblepack, out, count, delta, label, ratio, phi_large, seed):
         config.write_text(CONFIG.format(count=count, d_large=1e-3 * ratio, d_small=1e-3,
                                         phi_large=phi_large, phi_small=round(1.0 - phi_large, 12),
                                         delta=delta, seed=seed))
-        result = subprocess.run([str(pebblepack), "pack", str(config), "-o", str(run_dir), "-q"],
+        result = subprocess.run([str(pebblepack), "pack", str(config), "-o", str(run_dir), "-q",
+                                 "--no-analysis"],
                                 capture_output=True, text=True)
         if result.returncode != 0:
             # Recorded, not fatal: e.g. too few large spheres for the periodic box at low phi_L

@@ -422,7 +422,7 @@ def plot_coordination_histogram(data, analysis):
         details.append(f"{int(count)} interior spheres")
     shell = info.get("contact_shell")
     if isinstance(shell, (int, float)) and not isinstance(shell, bool):
-        details.append(f"contact shell δ = {shell:g}")
+        details.append(f"contact shell ε = {shell:g}")
     title = "Coordination number of interior spheres"
     if details:
         title += "\n(" + ", ".join(details) + ")"

@@ -182,4 +182,27 @@ TEST(CliAnalysis, BadInputGivesOneErrorLineAndWritesNothing) {
   }
 }
 
+// A packing from elsewhere in the X-ray cylinder, with the example config that holds only
+// [container] and [analysis]: here the file has its own column order and a diameter column.
+TEST(CliAnalysis, AnalyzesAPackingFromElsewhereWithTheExampleConfig) {
+  Sandbox box;
+  box.write("bed.csv", "diameter,z,y,x,label\n"
+                       "0.0023,0.00115,0,0,a\n"
+                       "0.0023,0.00115,0,0.0023,b\n"
+                       "0.0023,0.00115,0.0023,0,c\n"
+                       "0.0023,0.02,0.01,0.01,d\n");
+  const fs::path config =
+      fs::path(PEBBLEPACK_SOURCE_DIR) / "examples" / "analyze_xray_cylinder.toml";
+  const RunResult r = box.run({"analyze", "bed.csv", "-c", config.string(), "--no-figures"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path dir = box.work() / "analysis";
+  // Spheres 1-2 and 1-3 touch (centre distance d); ids default to 1..N in the outputs.
+  EXPECT_THAT(read_text(dir / "spheres.csv"),
+              StartsWith("id,contacts,wall_contacts,interior,neighbours,q4,q6,cell_volume,"
+                         "local_packing_fraction\n1,2,1,0,2,"));
+  // The first section (z = 1.15 mm) cuts the three bottom spheres through their centres.
+  EXPECT_EQ(read_text(dir / "section_1.csv"),
+            "sphere_id,x,y,radius\n1,0,0,0.00115\n2,0.0023,0,0.00115\n3,0,0.0023,0.00115\n");
+}
+
 }  // namespace
