@@ -94,6 +94,14 @@ add_library(pebblepack_io
   src/io/sieve_table.cpp
   src/io/atomic_file.cpp
   src/io/stl_reader.cpp
+  src/io/dem_config.cpp
+  src/io/sphere_types.cpp
+  src/io/lammps_data.cpp
+  src/io/liggghts_script.cpp
+  src/io/xyzr_text.cpp
+  src/io/container_surface.cpp
+  src/io/vtk_polydata.cpp
+  src/io/export_formats.cpp
 )
 add_library(pebblepack::io ALIAS pebblepack_io)
 target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlplusplus::tomlplusplus

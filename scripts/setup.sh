@@ -4,7 +4,8 @@
 set -euo pipefail
 
 PACKAGES=(cmake g++ libcli11-dev libtomlplusplus-dev libpcg-cpp-dev libfmt-dev libgtest-dev
-          libbenchmark-dev voro++-dev python3 python3-numpy python3-matplotlib)
+          libbenchmark-dev voro++-dev python3 python3-numpy python3-matplotlib
+          liggghts lammps)
 
 missing=()
 for package in "${PACKAGES[@]}"; do

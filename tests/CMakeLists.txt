@@ -19,6 +19,7 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(validation)
 add_subdirectory(cli)
+add_subdirectory(dem)
 
 # The figures package (python/pebblepack) with Debian's interpreter, which has matplotlib.
 add_test(NAME python_figures

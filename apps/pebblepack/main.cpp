@@ -23,8 +23,10 @@
 #include "pebblepack/io/analysis_output.h"
 #include "pebblepack/io/atomic_file.h"
 #include "pebblepack/io/config.h"
+#include "pebblepack/io/export_formats.h"
 #include "pebblepack/io/packing_csv.h"
 #include "pebblepack/io/summary_json.h"
+#include "pebblepack/io/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "figures.h"
 #include "progress_bar.h"
@@ -58,6 +60,14 @@ struct AnalyzeOptions {
   bool no_figures = false;
 };
 
+struct ConvertOptions {
+  std::string packing;
+  std::string format;
+  std::string output;
+  std::string config;
+  bool quiet = false;
+};
+
 CLI::App* add_pack_command(CLI::App& app, PackOptions& options) {
   CLI::App* pack = app.add_subcommand("pack", "Generate a Jodrey-Tory random close packing");
   pack->add_option("config", options.config, "TOML config file")->required();
@@ -69,8 +79,9 @@ CLI::App* add_pack_command(CLI::App& app, PackOptions& options) {
   pack->add_flag("--no-analysis", options.no_analysis,
                  "Do not analyse the packing (same as analysis.enabled = false)");
   pack->footer(
-      "Writes DIR/packing.csv and DIR/summary.json, and the structure analysis with its figures\n"
-      "in DIR/analysis (docs/analysis.md). Config keys: see README.md.\n"
+      "Writes DIR/packing.csv and DIR/summary.json, the formats of output.formats beside them\n"
+      "(docs/dem.md), and the structure analysis with its figures in DIR/analysis\n"
+      "(docs/analysis.md). Config keys: see README.md.\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input (config, files, command line),\n"
       "3 target packing fraction not reached (the best packing found is written).");
   return pack;
@@ -97,6 +108,28 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& options) {
       "A periodic_box takes its edges from the summary.json beside the packing.\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input.");
   return analyze;
+}
+
+CLI::App* add_convert_command(CLI::App& app, ConvertOptions& options) {
+  CLI::App* convert = app.add_subcommand(
+      "convert", "Convert a packing for DEM codes and ParaView: LAMMPS, LIGGGHTS, Yade, VTK");
+  convert->add_option("packing", options.packing,
+                      "Packing file: our CSV (header id,x,y,z,r) or 'x y z r' text")
+      ->required();
+  convert->add_option("--to", options.format, "Format: csv, lammps, liggghts, yade, vtk")
+      ->required();
+  convert->add_option("-o,--output", options.output,
+                      "Main output file (default: the packing's name with the format's extension)");
+  convert->add_option("-c,--config", options.config,
+                      "TOML config giving the [container] and [dem] (needed for lammps, "
+                      "liggghts, vtk)");
+  convert->add_flag("-q,--quiet", options.quiet, "Print nothing unless there is an error");
+  convert->footer(
+      "lammps: FILE.data; liggghts: FILE.liggghts with FILE.data (and FILE_wall.stl for mesh\n"
+      "and sphere containers); yade: FILE.xyzr; vtk: FILE.vtp with FILE_container.vtp.\n"
+      "A periodic_box takes its edges from the summary.json beside the packing (docs/dem.md).\n"
+      "Exit codes: 0 success, 1 internal error, 2 bad input.");
+  return convert;
 }
 
 /// " (periodic in x, y)" for the periodic axes of a walled container, "" if none.
@@ -213,6 +246,50 @@ int run_analyze(const AnalyzeOptions& options) {
   return EXIT_OK;
 }
 
+int run_convert(const ConvertOptions& options) {
+  const fs::path packing_path = options.packing;
+  const std::string& format = options.format;
+  const fs::path base = packing_path.parent_path() / packing_path.stem();
+  const fs::path main_file =
+      options.output.empty() ? io::export_main_file(format, base) : fs::path(options.output);
+  const bool needs_container = format != "csv" && format != "yade";
+  if (needs_container && options.config.empty()) {
+    throw std::invalid_argument(fmt::format(
+        "convert --to {}: needs --config CONFIG.toml giving the [container]", format));
+  }
+  io::ConvertConfig config;
+  if (!options.config.empty()) config = io::read_convert_config(options.config);
+  std::unique_ptr<geometry::Container> periodic_box;
+  const geometry::Container* container = config.container.container.get();
+  if (needs_container && container->scales_with_packing()) {
+    periodic_box = std::make_unique<geometry::PeriodicBox>(
+        io::read_summary_box_edges(packing_path.parent_path() / "summary.json"));
+    container = periodic_box.get();
+  }
+  const geometry::PeriodicBox unused_box;  // csv and yade do not look at the container
+  if (!container) container = &unused_box;
+  std::error_code ec;
+  for (const fs::path& file : io::export_files(format, main_file, *container)) {
+    if (fs::equivalent(file, packing_path, ec)) {
+      throw std::invalid_argument(
+          fmt::format("convert: output '{}' is the input packing", file.string()));
+    }
+  }
+  const io::PackingCsv spheres = io::read_packing_file(packing_path);
+  io::AtomicFileSet files;
+  std::vector<fs::path> written;
+  io::add_export(files, format, main_file, {spheres, *container, config.dem}, written);
+  files.commit();
+  if (!options.quiet) {
+    fmt::print("converted {} spheres to {}\n", spheres.radii.size(), format);
+    for (std::size_t i = 0; i < written.size(); ++i) {
+      fmt::print("  {}{}\n", i == 0 ? "wrote             " : "                  ",
+                 written[i].string());
+    }
+  }
+  return EXIT_OK;
+}
+
 int run_pack(const PackOptions& options) {
   io::PackConfig config = io::read_pack_config(options.config, options.overrides);
   if (!options.output.empty()) config.output_directory = options.output;
@@ -236,8 +313,24 @@ int run_pack(const PackOptions& options) {
     files.add(summary, [&](std::ostream& out) {
       io::write_summary_json(out, config, result, wall_seconds);
     });
+    // The formats of output.formats (docs/dem.md), for the container as packed.
+    std::vector<fs::path> written = {csv, summary};
+    const geometry::PeriodicBox packed_box(result.box_edges);
+    const geometry::Container& packed = config.container.container->scales_with_packing()
+                                            ? packed_box
+                                            : *config.container.container;
+    io::PackingCsv spheres{{}, result.centres, result.radii};
+    for (std::size_t i = 0; i < spheres.radii.size(); ++i) {
+      spheres.ids.push_back(static_cast<std::int64_t>(i) + 1);
+    }
+    for (const std::string& format : config.output_formats) {
+      if (format == "csv") continue;  // packing.csv, written above
+      io::add_export(files, format,
+                     io::export_main_file(format, config.output_directory / "packing"),
+                     {spheres, packed, config.dem}, written);
+    }
     files.commit();
-    if (!options.quiet) print_summary(config, result, wall_seconds, {csv, summary});
+    if (!options.quiet) print_summary(config, result, wall_seconds, written);
   } catch (...) {
     io::remove_created_directories(directory);
     throw;
@@ -283,7 +376,9 @@ int main(int argc, char** argv) {
   PackOptions pack_options;
   CLI::App* pack = add_pack_command(app, pack_options);
   AnalyzeOptions analyze_options;
-  add_analyze_command(app, analyze_options);
+  CLI::App* analyze = add_analyze_command(app, analyze_options);
+  ConvertOptions convert_options;
+  CLI::App* convert = add_convert_command(app, convert_options);
 
   try {
     app.parse(argc, argv);
@@ -294,7 +389,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    return pack->parsed() ? run_pack(pack_options) : run_analyze(analyze_options);
+    if (pack->parsed()) return run_pack(pack_options);
+    if (analyze->parsed()) return run_analyze(analyze_options);
+    if (convert->parsed()) return run_convert(convert_options);
+    return EXIT_INTERNAL;
   } catch (const std::invalid_argument& e) {
     return report_error(EXIT_BAD_INPUT, e.what());
   } catch (const fs::filesystem_error& e) {

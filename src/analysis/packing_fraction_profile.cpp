@@ -851,13 +851,42 @@ bool local_planes(const geometry::Container& container, const core::Vec3& c, dou
     planes[n_planes++] = {h, normal};
   }
   // The model: the distance at every check point is the least of the planes there.
-  for (int i = 0; i < n_points; ++i) {
-    const core::Vec3 offset = points[i] - c;
+  const auto model = [&](const core::Vec3& offset) {
     double least = INF;
     for (int k = 0; k < n_planes; ++k) least = std::min(least, planes[k].h + dot(planes[k].n, offset));
-    if (std::abs(least - value[i]) > tolerance) return false;
+    return least;
+  };
+  for (int i = 0; i < n_points; ++i) {
+    if (std::abs(model(points[i] - c) - value[i]) > tolerance) return false;
   }
-  return true;
+  // A wall not yet seen would first show where the model is deepest on the ball's surface:
+  // along the sums of two or more of the planes' normals. Those points are checked too; a new
+  // plane found there joins the model, and the check is repeated.
+  for (int round = 0; round < MAX_LOCAL_PLANES; ++round) {
+    bool grown = false;
+    for (int subset = 1; subset < (1 << n_planes) && !grown; ++subset) {
+      if ((subset & (subset - 1)) == 0) continue;  // single planes: their poles are sampled
+      core::Vec3 direction{0.0, 0.0, 0.0};
+      for (int k = 0; k < n_planes; ++k) {
+        if (subset & (1 << k)) direction += planes[k].n;
+      }
+      const double length = norm(direction);
+      if (!(length > 1e-9)) continue;
+      const core::Vec3 offset = (r / length) * direction;
+      core::Vec3 normal;
+      const double v = container.signed_distance(c + offset, &normal);
+      const double expected = model(offset);
+      if (std::abs(v - expected) <= tolerance) continue;
+      if (v > expected || n_planes == MAX_LOCAL_PLANES) return false;
+      planes[n_planes++] = {v - dot(normal, offset), normal};
+      grown = true;
+    }
+    if (!grown) return true;
+    for (int i = 0; i < n_points; ++i) {
+      if (std::abs(model(points[i] - c) - value[i]) > tolerance) return false;
+    }
+  }
+  return false;
 }
 
 /// Volume of the cube of edge h about the origin where every plane (value h_k at the origin,
@@ -962,17 +991,17 @@ double cube_within_planes(double h, const LocalPlane* planes, int n_planes, doub
   return volume;
 }
 
-/// Planes of the wall distance over the cube of edge h about `centre`, from its 27 lattice
-/// points (corners, edge and face centres, centre); false unless the distance there is the
-/// least of at most MAX_LOCAL_PLANES planes.
+/// Planes of the wall distance over the cube of edge h about `centre`, from its 5^3 lattice
+/// points (spacing h/4); false unless the distance at every one inside the container is the
+/// least of at most MAX_LOCAL_PLANES planes, and the planes put every one outside outside.
 bool cube_planes(const geometry::Container& container, const core::Vec3& centre, double h,
                  std::array<LocalPlane, MAX_LOCAL_PLANES>& planes, int& n_planes) {
-  std::array<core::Vec3, 27> offsets{};
-  std::array<double, 27> value{};
+  std::array<core::Vec3, 125> offsets{};
+  std::array<double, 125> value{};
   int n_points = 0;
-  for (int i = -1; i <= 1; ++i) {
-    for (int j = -1; j <= 1; ++j) {
-      for (int k = -1; k <= 1; ++k) offsets[n_points++] = {0.5 * h * i, 0.5 * h * j, 0.5 * h * k};
+  for (int i = -2; i <= 2; ++i) {
+    for (int j = -2; j <= 2; ++j) {
+      for (int k = -2; k <= 2; ++k) offsets[n_points++] = {0.25 * h * i, 0.25 * h * j, 0.25 * h * k};
     }
   }
   const double tolerance = 1e-9 * h + 1e-13 * (norm(centre) + h);
@@ -980,6 +1009,7 @@ bool cube_planes(const geometry::Container& container, const core::Vec3& centre,
   for (int i = 0; i < n_points; ++i) {
     core::Vec3 normal;
     value[i] = container.signed_distance(centre + offsets[i], &normal);
+    if (value[i] < 0.0) continue;  // outside: only required to be outside in the model
     const double v = value[i] - dot(normal, offsets[i]);
     bool known = false;
     for (int k = 0; k < n_planes && !known; ++k) {
@@ -989,10 +1019,11 @@ bool cube_planes(const geometry::Container& container, const core::Vec3& centre,
     if (n_planes == MAX_LOCAL_PLANES) return false;
     planes[n_planes++] = {v, normal};
   }
+  if (n_planes == 0) return false;
   for (int i = 0; i < n_points; ++i) {
     double least = INF;
     for (int k = 0; k < n_planes; ++k) least = std::min(least, planes[k].h + dot(planes[k].n, offsets[i]));
-    if (std::abs(least - value[i]) > tolerance) return false;
+    if (value[i] < 0.0 ? least > tolerance : std::abs(least - value[i]) > tolerance) return false;
   }
   return true;
 }
@@ -1147,7 +1178,8 @@ void general_sphere_cells(const geometry::Container& container, const Profile& p
   }
   std::array<LocalPlane, MAX_LOCAL_PLANES> planes{};
   int n_planes = 0;
-  if (wc >= r && local_planes(container, c, r, planes, n_planes)) {
+  // Spheres touching a wall may cross it by rounding (the packings are verified to 1e-9 r).
+  if (wc >= r * (1.0 - 1e-9) && local_planes(container, c, r, planes, n_planes)) {
     if (n_planes == 1) {  // one wall: the bins are spherical zones (exact)
       add_increasing(profile, width, planes[0].h - r, planes[0].h + r, 0.0, full,
                      [&](double w) { return ball_below(w, planes[0].h, r); }, bins);

@@ -75,9 +75,14 @@ const std::vector<SectionSpec>& schema() {
         {"section_heights", ""},
         {"q6_bin_width", ""},
         {"local_packing_fraction_bin_width", ""}}},
-      {"output",
-       {{"directory", ""},
-        {"formats", "is not supported yet (packing.csv and summary.json are always written)"}}},
+      {"dem",
+       {{"density", ""},
+        {"youngs_modulus", ""},
+        {"poisson_ratio", ""},
+        {"restitution", ""},
+        {"friction", ""},
+        {"timestep", ""}}},
+      {"output", {{"directory", ""}, {"formats", ""}}},
   };
   return sections;
 }
@@ -294,6 +299,8 @@ PackConfig ConfigReader::read() {
     config.diameters = sample(engine);
   }
   config.analysis = read_analysis();
+  config.dem = read_dem();
+  config.output_formats = read_output_formats();
   if (const toml::node* n = find("output", "directory")) {
     const std::string dir = string_value("output.directory", *n);
     if (dir.empty()) fail("output.directory", n, "output.directory must not be empty");
@@ -548,6 +555,11 @@ detail::ConfigReader make_reader(std::string_view text, const fs::path& source,
 
 PackConfig read_pack_config(const fs::path& path, const std::vector<std::string>& overrides) {
   return parse_pack_config(read_config_text(path), path, overrides);
+}
+
+ConvertConfig read_convert_config(const fs::path& path) {
+  detail::ConfigReader reader = make_reader(read_config_text(path), path, {});
+  return reader.read_for_convert();
 }
 
 AnalyzeConfig read_analyze_config(const fs::path& path,

@@ -86,6 +86,9 @@ class ConfigReader {
   /// The validated [container] and [analysis] sections (all key names checked).
   AnalyzeConfig read_for_analysis();
 
+  /// The validated [container] and [dem] sections (all key names checked).
+  ConvertConfig read_for_convert();
+
  private:
   // config.cpp: placing errors, names, typed access, [jodrey_tory].
 
@@ -133,6 +136,14 @@ class ConfigReader {
   template <class Ok>
   std::optional<double> analysis_number(std::string_view key, std::string_view rule,
                                         const Ok& ok) const;
+
+  // dem_config.cpp: [dem] and output.formats.
+
+  /// Reads [dem]: the material and time step, validated.
+  DemConfig read_dem() const;
+
+  /// Reads output.formats: known names, no repeats; "csv" added; in canonical order.
+  std::vector<std::string> read_output_formats() const;
 
   // container_config.cpp: [container].
 

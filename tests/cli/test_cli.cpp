@@ -734,6 +734,9 @@ INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput, ::testing::ValuesIn(bad_inputs()),
 struct Example {
   std::string name;  ///< examples/<name>.toml
   std::string status;
+  /// Whether the run analyses its packing (figures are drawn for the main job only). The mesh
+  /// examples leave it out: their wall-distance profile takes about a minute (docs/analysis.md).
+  bool analysis = true;
 };
 
 void PrintTo(const Example& example, std::ostream* os) { *os << example.name; }
@@ -746,12 +749,20 @@ TEST_P(CliExample, PacksAsShipped) {
   Sandbox box;
   const fs::path config =
       fs::path(PEBBLEPACK_SOURCE_DIR) / "examples" / (GetParam().name + ".toml");
-  const RunResult r = box.run({"pack", config.string(), "-o", "out", "-q"});
+  const bool main_job = GetParam().name == "xray_cylinder";
+  std::vector<std::string> args = {"pack", config.string(), "-o", "out", "-q"};
+  if (!GetParam().analysis) args.push_back("--no-analysis");
+  if (!main_job) args.insert(args.end(), {"--set", "analysis.figures=false"});
+  const RunResult r = box.run(args, true);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const std::string summary = read_text(box.work() / "out" / "summary.json");
   EXPECT_THAT(summary, HasSubstr("\n  \"status\": \"" + GetParam().status + "\""));
   EXPECT_LE(summary_number(summary, "max_relative_overlap"), 1e-9);
+  EXPECT_EQ(fs::exists(box.work() / "out" / "analysis" / "analysis.json"), GetParam().analysis);
+  if (main_job && fs::exists(PYTHON)) {
+    EXPECT_TRUE(fs::exists(box.work() / "out" / "analysis" / "figures" / "profile_radial.png"));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -759,8 +770,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Example{"xray_cylinder", "target reached"},
                       Example{"annulus", "target reached"}, Example{"slab", "converged"},
                       Example{"sphere", "target reached"},
-                      Example{"stl_cylinder", "target reached"},
-                      Example{"stl_l_prism", "target reached"},
+                      Example{"stl_cylinder", "target reached", false},
+                      Example{"stl_l_prism", "target reached", false},
                       Example{"periodic_mono", "converged"},
                       Example{"periodic_binary", "converged"},
                       Example{"periodic_from_file", "converged"},

@@ -70,6 +70,24 @@ struct AnalysisConfig {
   analysis::AnalysisParameters parameters;  ///< validated
 };
 
+/// The `[dem]` section: the material of the pebbles and the time step for the DEM hand-off
+/// (the LAMMPS/LIGGGHTS data file and the LIGGGHTS input script, docs/dem.md). SI units. The
+/// defaults are those of lithium orthosilicate (Li4SiO4) breeder pebbles against steel-like
+/// walls (the wall takes the pebbles' properties).
+struct DemConfig {
+  double density = 2400.0;         ///< dem.density: pebble density, kg/m^3 (Li4SiO4 ~ 2400)
+  double youngs_modulus = 90e9;    ///< dem.youngs_modulus: Pa (Li4SiO4 ~ 90 GPa)
+  double poisson_ratio = 0.24;     ///< dem.poisson_ratio: in (-1, 0.5) (Li4SiO4 0.24)
+  double restitution = 0.9;        ///< dem.restitution: coefficient of restitution in (0, 1]
+  double friction = 0.2;           ///< dem.friction: Coulomb friction coefficient >= 0
+  /// dem.timestep: s; 0 chooses 10 % of the Rayleigh time of the smallest sphere.
+  double timestep = 0.0;
+};
+
+/// The names `[output] formats` accepts, in the order written: "csv" (packing.csv, always
+/// written), "lammps", "liggghts", "yade", "vtk" (io/export_formats.h).
+const std::vector<std::string>& output_format_names();
+
 /// A validated `pebblepack pack` configuration (TOML file plus `--set` overrides).
 struct PackConfig {
   std::filesystem::path source;                    ///< the config file read
@@ -79,7 +97,11 @@ struct PackConfig {
   std::vector<double> diameters;                   ///< physical diameter of every sphere, in order
   packing::JodreyToryParameters jodrey_tory;       ///< algorithm parameters (validated)
   AnalysisConfig analysis;                         ///< the [analysis] section
+  DemConfig dem;                                   ///< the [dem] section
   std::filesystem::path output_directory = "out";  ///< relative to the working directory
+  /// output.formats: the formats `pack` writes beside summary.json, distinct, in the order of
+  /// output_format_names(); "csv" is always among them.
+  std::vector<std::string> output_formats = {"csv"};
 };
 
 /// Reads the TOML file `path`, applies `overrides` (each "section.key=value", the value parsed
@@ -113,6 +135,19 @@ struct AnalyzeConfig {
 /// Throws std::invalid_argument naming the file, key, rule and offending value.
 AnalyzeConfig read_analyze_config(const std::filesystem::path& path,
                                   const std::vector<std::string>& overrides = {});
+
+/// The configuration `pebblepack convert` needs: the container (box bounds and walls) and the
+/// [dem] section.
+struct ConvertConfig {
+  std::filesystem::path source;        ///< the config file read
+  ContainerConfig container;           ///< container specification
+  DemConfig dem;                       ///< the [dem] section
+};
+
+/// Reads the [container] and [dem] sections of the TOML file `path` (every section's key names
+/// checked as for read_pack_config; the others are not read). Throws std::invalid_argument
+/// naming the file, key, rule and offending value.
+ConvertConfig read_convert_config(const std::filesystem::path& path);
 
 /// Levenshtein edit distance between `a` and `b` (insertions, deletions, substitutions).
 std::size_t edit_distance(std::string_view a, std::string_view b);

@@ -445,10 +445,9 @@ TEST(WallDistanceProfile, CornersAndCurvedWallsAgreeWithMonteCarlo) {
 }
 
 TEST(WallDistanceProfile, MeshQuadratureMatchesTheAnalyticBox) {
-  // Stated error of the general (mesh) quadrature, absolute in phi per bin: <= 2e-4 for wall
-  // distances below 0.8 of the inradius (not yet the 1e-4 aimed at), <= 1e-3 in the deepest bins (the medial axis, where the
-  // bins' volumes vanish); bin volumes within 1e-4 of the exact ones. Checked on a 12-triangle
-  // box against the analytic Box (measured: 1.02e-4, 7.1e-4, 1.1e-5).
+  // Stated error of the mesh wall distance, absolute in phi per bin: <= 1e-4 (the requirement);
+  // bin volumes within 1e-6 of the exact ones. Checked on a 12-triangle box against the
+  // analytic Box (measured: phi within 2.3e-6, 1.3e-9 in the deepest bins; bin volumes 2.6e-8).
   const Vec3 edges{1.2, 1.0, 0.9};
   const geometry::Box box(edges);
   const geometry::TriangleMesh mesh = box_mesh({0, 0, 0}, edges);
@@ -457,11 +456,10 @@ TEST(WallDistanceProfile, MeshQuadratureMatchesTheAnalyticBox) {
   const Profile exact = wall_distance_profile(s, box, ProfileParameters{});
   const Profile quadrature = wall_distance_profile(s, mesh, ProfileParameters{});
   ASSERT_EQ(exact.lower.size(), quadrature.lower.size());
-  const double depth = box.inradius();
   for (std::size_t b = 0; b < exact.lower.size(); ++b) {
     const double error = std::abs(exact.packing_fraction(b) - quadrature.packing_fraction(b));
-    EXPECT_LT(error, exact.upper[b] <= 0.8 * depth ? 2e-4 : 1e-3) << "bin " << b;
-    EXPECT_NEAR(quadrature.bin_volume[b], exact.bin_volume[b], 1e-4 * exact.bin_volume[b]);
+    EXPECT_LT(error, 1e-4) << "bin " << b;
+    EXPECT_NEAR(quadrature.bin_volume[b], exact.bin_volume[b], 1e-6 * exact.bin_volume[b]);
   }
 }
 

@@ -3,3 +3,8 @@ pebblepack_add_test(test_io
           test_atomic_file.cpp test_stl_reader.cpp test_sieve_table.cpp test_analysis_config.cpp
           test_analysis_output.cpp
   LIBS pebblepack_io GTest::gmock)
+pebblepack_add_test(test_io_export
+  SOURCES test_dem_config.cpp test_sphere_types.cpp test_lammps_data.cpp
+          test_liggghts_script.cpp test_xyzr_text.cpp test_vtk_polydata.cpp
+          test_container_surface.cpp
+  LIBS pebblepack_io GTest::gmock)

@@ -270,8 +270,8 @@ TEST(Config, ReservedKeysGetSpecificMessages) {
   EXPECT_THAT(error_of(BASE, {"container.periodic=[\"x\"]"}),
               HasSubstr("container.periodic does not apply to container.shape = "
                         "\"periodic_box\""));
-  EXPECT_THAT(error_of(BASE, {"output.formats=[\"vtk\"]"}),
-              HasSubstr("output.formats is not supported yet"));
+  EXPECT_THAT(error_of(BASE, {"output.formats=[\"vtp\"]"}),
+              HasSubstr("unknown format \"vtp\" (did you mean \"vtk\"?)"));
 }
 
 // ---------------------------------------------------------------------------------------------
