@@ -704,35 +704,45 @@ struct HalfPlane {
   double beta = 0.0;
 };
 
+/// The square [-half, half]^2 clipped by the half-planes m_k.(u, v) >= c0_k - t beta_k
+/// (Sutherland-Hodgman): a convex polygon of n vertices, counter-clockwise.
+struct ClippedSquare {
+  std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> vertex{};
+  int n = 4;
+
+  ClippedSquare(double half, const HalfPlane* lines, int n_lines, double t) {
+    vertex[0] = {-half, -half};
+    vertex[1] = {half, -half};
+    vertex[2] = {half, half};
+    vertex[3] = {-half, half};
+    std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> next{};
+    for (int k = 0; k < n_lines && n > 0; ++k) {
+      const HalfPlane& line = lines[k];
+      const double c = line.c0 - t * line.beta;
+      int m = 0;
+      for (int i = 0; i < n; ++i) {
+        const Vec2& p = vertex[i];
+        const Vec2& q = vertex[(i + 1) % n];
+        const double fp = line.m.u * p.u + line.m.v * p.v - c;
+        const double fq = line.m.u * q.u + line.m.v * q.v - c;
+        if (fp >= 0.0) next[m++] = p;
+        if ((fp >= 0.0) != (fq >= 0.0)) {
+          const double s = fp / (fp - fq);
+          next[m++] = {p.u + s * (q.u - p.u), p.v + s * (q.v - p.v)};
+        }
+      }
+      vertex = next;
+      n = m;
+    }
+  }
+  const Vec2& operator[](int i) const { return vertex[i]; }
+};
+
 /// Area of the disc of radius a about the origin within the half-planes m_k.(u, v) >= c_k.
 double disc_in_half_planes(double a, const HalfPlane* lines, int n_lines, double t) {
   if (!(a > 0.0)) return 0.0;
-  std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> poly{};
-  std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> next{};
-  int n = 4;
-  const double big = 1.01 * a;
-  poly[0] = {-big, -big};
-  poly[1] = {big, -big};
-  poly[2] = {big, big};
-  poly[3] = {-big, big};
-  for (int k = 0; k < n_lines && n > 0; ++k) {
-    const HalfPlane& line = lines[k];
-    const double c = line.c0 - t * line.beta;
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-      const Vec2& p = poly[i];
-      const Vec2& q = poly[(i + 1) % n];
-      const double fp = line.m.u * p.u + line.m.v * p.v - c;
-      const double fq = line.m.u * q.u + line.m.v * q.v - c;
-      if (fp >= 0.0) next[m++] = p;
-      if ((fp >= 0.0) != (fq >= 0.0)) {
-        const double s = fp / (fp - fq);
-        next[m++] = {p.u + s * (q.u - p.u), p.v + s * (q.v - p.v)};
-      }
-    }
-    poly = next;
-    n = m;
-  }
+  const ClippedSquare poly(1.01 * a, lines, n_lines, t);
+  const int n = poly.n;
   double area = 0.0;
   for (int i = 0; i < n; ++i) area += disc_triangle_area(a, poly[i], poly[(i + 1) % n]);
   return std::max(0.0, area);
@@ -953,31 +963,8 @@ double cube_within_planes(double h, const LocalPlane* planes, int n_planes, doub
     double sum = 0.0;
     for (double u : {0.5 - g, 0.5 + g}) {
       const double t = t0 + length * u;
-      std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> poly{};
-      std::array<Vec2, 4 + MAX_LOCAL_PLANES + 2> next{};
-      int n = 4;
-      poly[0] = {-half, -half};
-      poly[1] = {half, -half};
-      poly[2] = {half, half};
-      poly[3] = {-half, half};
-      for (int k = 0; k < n_lines && n > 0; ++k) {
-        const HalfPlane& line = lines[k];
-        const double c = line.c0 - t * line.beta;
-        int m = 0;
-        for (int i = 0; i < n; ++i) {
-          const Vec2& p = poly[i];
-          const Vec2& q = poly[(i + 1) % n];
-          const double fp = line.m.u * p.u + line.m.v * p.v - c;
-          const double fq = line.m.u * q.u + line.m.v * q.v - c;
-          if (fp >= 0.0) next[m++] = p;
-          if ((fp >= 0.0) != (fq >= 0.0)) {
-            const double s = fp / (fp - fq);
-            next[m++] = {p.u + s * (q.u - p.u), p.v + s * (q.v - p.v)};
-          }
-        }
-        poly = next;
-        n = m;
-      }
+      const ClippedSquare poly(half, lines.data(), n_lines, t);
+      const int n = poly.n;
       double area = 0.0;
       for (int i = 0; i < n; ++i) {
         const Vec2& p = poly[i];

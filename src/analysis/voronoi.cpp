@@ -38,21 +38,30 @@ bool cut_half_space(Cell& cell, const Vec3& unit_normal, double offset) {
   return cell.plane(unit_normal.x, unit_normal.y, unit_normal.z, 2.0 * offset);
 }
 
+// A voro++ wall whose cuts are the same for both cell types voro++ computes: Wall::cut, a
+// template on the cell (CRTP), serves the two cut_cell overloads.
+template <class Wall>
+class CellCutter : public voro::wall {
+ public:
+  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override {
+    return static_cast<Wall*>(this)->cut(c, x, y, z);
+  }
+  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override {
+    return static_cast<Wall*>(this)->cut(c, x, y, z);
+  }
+};
+
 // The curved wall x^2 + y^2 = R^2 of a cylinder (axis z), the region inside it. A cell is cut by
 // the tangent plane at the point of the wall nearest to its particle; that plane keeps all of the
 // inside (the region is convex), so the cell only keeps a sliver outside the wall, which
 // refine_outer_wall removes later.
-class OuterCylinderWall final : public voro::wall {
+class OuterCylinderWall final : public CellCutter<OuterCylinderWall> {
+  friend CellCutter<OuterCylinderWall>;
+
  public:
   explicit OuterCylinderWall(double radius) : radius_(radius) {}
   bool point_inside(double x, double y, double /*z*/) override {
     return x * x + y * y < radius_ * radius_;
-  }
-  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
-  }
-  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
   }
 
  private:
@@ -70,17 +79,13 @@ class OuterCylinderWall final : public voro::wall {
 // convex, so a convex cell cannot follow the wall: each cell is cut once, by the tangent plane at
 // the point of the inner cylinder nearest to its particle. That plane removes the whole inner
 // cylinder and with it a thin sliver of the gap (the cells under-fill the gap there).
-class InnerCylinderWall final : public voro::wall {
+class InnerCylinderWall final : public CellCutter<InnerCylinderWall> {
+  friend CellCutter<InnerCylinderWall>;
+
  public:
   explicit InnerCylinderWall(double radius) : radius_(radius) {}
   bool point_inside(double x, double y, double /*z*/) override {
     return x * x + y * y > radius_ * radius_;
-  }
-  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
-  }
-  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
   }
 
  private:
@@ -94,17 +99,13 @@ class InnerCylinderWall final : public voro::wall {
 };
 
 // The wall |x| = R of a spherical container centred at the origin: like the cylinder's wall.
-class OuterSphereWall final : public voro::wall {
+class OuterSphereWall final : public CellCutter<OuterSphereWall> {
+  friend CellCutter<OuterSphereWall>;
+
  public:
   explicit OuterSphereWall(double radius) : radius_(radius) {}
   bool point_inside(double x, double y, double z) override {
     return x * x + y * y + z * z < radius_ * radius_;
-  }
-  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
-  }
-  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
   }
 
  private:
@@ -120,17 +121,13 @@ class OuterSphereWall final : public voro::wall {
 // A triangle-mesh wall: each cell is cut by the tangent plane at the surface point nearest to
 // its particle (from the container's signed distance and inward normal); refine_outer_wall then
 // cuts by the tangent planes at the nearest surface points of the cell's outside vertices.
-class MeshWall final : public voro::wall {
+class MeshWall final : public CellCutter<MeshWall> {
+  friend CellCutter<MeshWall>;
+
  public:
   explicit MeshWall(const geometry::Container& mesh) : mesh_(mesh) {}
   bool point_inside(double x, double y, double z) override {
     return mesh_.signed_distance(Vec3{x, y, z}, nullptr) > 0.0;
-  }
-  bool cut_cell(voro::voronoicell& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
-  }
-  bool cut_cell(voro::voronoicell_neighbor& c, double x, double y, double z) override {
-    return cut(c, x, y, z);
   }
 
  private:

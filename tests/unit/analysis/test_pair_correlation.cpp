@@ -19,28 +19,17 @@
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/geometry/sphere.h"
 
+#include "reference_packing.h"
+
 namespace pa = pebblepack::analysis;
 namespace pg = pebblepack::geometry;
 using pebblepack::core::Vec3;
 
 namespace {
 
-const std::filesystem::path BARANAU =
-    std::filesystem::path(PEBBLEPACK_SHARED_DIR) / "reference" / "baranau-example";
-constexpr double BARANAU_EDGE = 20.0823593086113;
-
-pa::Spheres read_baranau() {
-  pa::Spheres spheres;
-  std::ifstream in(BARANAU / "packing.xyzd", std::ios::binary);
-  if (!in) return spheres;
-  static_assert(std::endian::native == std::endian::little);
-  double xyzd[4];
-  while (in.read(reinterpret_cast<char*>(xyzd), sizeof xyzd)) {
-    spheres.centres.push_back({xyzd[0], xyzd[1], xyzd[2]});
-    spheres.radii.push_back(0.5);
-  }
-  return spheres;
-}
+using pebblepack::test::BARANAU;
+using pebblepack::test::BARANAU_EDGE;
+using pebblepack::test::read_baranau;
 
 /// An ideal gas: `count` uniform random points in `container` (no exclusion), radius 0.5 so that
 /// the length unit is 1.

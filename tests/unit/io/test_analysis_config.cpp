@@ -9,6 +9,7 @@
 
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/io/config.h"
+#include "config_errors.h"
 #include "temp_dir.h"
 
 namespace pebblepack::io {
@@ -16,23 +17,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string PACK = R"([container]
-shape = "periodic_box"
+const std::string& PACK = test::MINIMAL_PACK;
+using test::error_of;
 
-[particles]
-count = 10
-diameter = 1e-3
-)";
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return "";
-}
 
 AnalysisConfig analysis_of(const std::string& section) {
   return parse_pack_config(PACK + "[analysis]\n" + section, "a.toml").analysis;

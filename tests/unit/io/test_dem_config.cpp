@@ -9,6 +9,7 @@
 
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/io/config.h"
+#include "config_errors.h"
 #include "temp_dir.h"
 
 namespace pebblepack::io {
@@ -17,22 +18,9 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-const std::string PACK = R"([container]
-shape = "periodic_box"
+const std::string& PACK = test::MINIMAL_PACK;
+using test::error_of;
 
-[particles]
-count = 10
-diameter = 1e-3
-)";
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(DemConfig, DefaultsAreLi4SiO4) {
   const PackConfig c = parse_pack_config(PACK, "p.toml");
