@@ -115,6 +115,45 @@ target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepa
 target_compile_definitions(pebblepack_cli PRIVATE
                            PEBBLEPACK_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
 
+# Python bindings (docs/python.md): the module pebblepack._core, built into
+# ${CMAKE_BINARY_DIR}/python/pebblepack/ beside a copy of the pure-Python package, so that
+# PYTHONPATH=build/python imports it without installing. Debian's /usr/bin/python3 (with numpy).
+option(PEBBLEPACK_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
+if(PEBBLEPACK_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(Python_FOUND AND pybind11_FOUND)
+    set(PEBBLEPACK_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
+    pybind11_add_module(pebblepack_python python/src/module.cpp)
+    set_target_properties(pebblepack_python PROPERTIES
+      OUTPUT_NAME _core
+      LIBRARY_OUTPUT_DIRECTORY ${PEBBLEPACK_PYTHON_BUILD_DIR}/pebblepack)
+    target_link_libraries(pebblepack_python PRIVATE pebblepack_io pebblepack_warnings)
+    # The module is linked from the static libraries, which must then be position independent.
+    set_target_properties(pebblepack pebblepack_analysis pebblepack_io PROPERTIES
+                          POSITION_INDEPENDENT_CODE ON)
+    # The pure-Python files of the package, copied next to the module whenever they change.
+    file(GLOB PEBBLEPACK_PYTHON_SOURCES CONFIGURE_DEPENDS
+         ${CMAKE_CURRENT_SOURCE_DIR}/python/pebblepack/*.py)
+    set(PEBBLEPACK_PYTHON_COPIES "")
+    foreach(source IN LISTS PEBBLEPACK_PYTHON_SOURCES)
+      get_filename_component(name ${source} NAME)
+      set(copy ${PEBBLEPACK_PYTHON_BUILD_DIR}/pebblepack/${name})
+      add_custom_command(OUTPUT ${copy}
+                         COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${copy}
+                         DEPENDS ${source} VERBATIM)
+      list(APPEND PEBBLEPACK_PYTHON_COPIES ${copy})
+    endforeach()
+    add_custom_target(pebblepack_python_package ALL DEPENDS ${PEBBLEPACK_PYTHON_COPIES})
+    add_dependencies(pebblepack_python pebblepack_python_package)
+  else()
+    message(STATUS "pebblepack: Python bindings not built (need python3-dev and pybind11-dev)")
+  endif()
+endif()
+
 if(PEBBLEPACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(cmake g++ libcli11-dev libtomlplusplus-dev libpcg-cpp-dev libfmt-dev libgtest-dev
           libbenchmark-dev voro++-dev python3 python3-numpy python3-matplotlib
-          liggghts lammps)
+          python3-dev python3-pytest pybind11-dev liggghts lammps)
 
 missing=()
 for package in "${PACKAGES[@]}"; do

@@ -23,6 +23,16 @@ add_subdirectory(dem)
 
 # The figures package (python/pebblepack) with Debian's interpreter, which has matplotlib.
 add_test(NAME python_figures
-         COMMAND /usr/bin/python3 -m unittest discover -s tests
+         COMMAND /usr/bin/python3 -m unittest discover -s tests -p "test_figures.py"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/python)
 set_tests_properties(python_figures PROPERTIES TIMEOUT 300)
+
+# The bindings (python/src/module.cpp) from the build tree, with pytest, against the CLI.
+if(TARGET pebblepack_python)
+  add_test(NAME python_bindings
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/python/tests/test_bindings.py
+           WORKING_DIRECTORY ${PEBBLEPACK_PYTHON_BUILD_DIR})
+  set_tests_properties(python_bindings PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${PEBBLEPACK_PYTHON_BUILD_DIR};PEBBLEPACK_CLI=$<TARGET_FILE:pebblepack_cli>")
+endif()

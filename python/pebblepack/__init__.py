@@ -1,12 +1,201 @@
 """pebblepack: random close packings of spheres (Jodrey–Tory, Gan, Kamlah & Reimann 2010).
 
-This package holds the Python side of pebblepack. Submodules:
+This package holds the Python side of pebblepack:
 
+- ``pebblepack.pack``, ``pebblepack.read``, ``pebblepack.Packing`` and the containers
+  (``PeriodicBox``, ``Box``, ``Cylinder``, ``Annulus``, ``Sphere``): the C++ library through its
+  compiled bindings, the submodule ``pebblepack._core`` (docs/python.md). They are loaded on first
+  use, so ``import pebblepack`` stays light.
 - ``pebblepack.figures``: draws the profiles, histograms, cross-sections and projections of an
   analysis directory written by ``pebblepack analyze`` (run it as
   ``python3 -m pebblepack.figures DIR``). It needs matplotlib and numpy, which are imported
   only when that submodule is.
 
-The compiled C++ bindings will live here as a submodule too. Importing ``pebblepack`` itself is
-kept light on purpose: it imports nothing heavy.
+The compiled module is built into ``build/python/pebblepack/`` together with a copy of these
+files: after ``cmake --build build`` use ``PYTHONPATH=build/python /usr/bin/python3``.
 """
+
+import math as _math
+import os as _os
+
+__all__ = ["pack", "read", "Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus",
+           "Sphere", "to_toml", "SizeDistribution", "Mono", "Binary", "Discrete", "Uniform",
+           "Normal", "Lognormal", "Sieve", "FromFile"]
+
+from .distributions import (SizeDistribution, Mono, Binary, Discrete, Uniform, Normal,  # noqa: E402
+                            Lognormal, Sieve, FromFile)
+
+_CORE_NAMES = ("Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus", "Sphere")
+
+
+def _load_core():
+    """The compiled bindings (built by CMake), loaded and completed on first use."""
+    from . import _core as core
+    if not hasattr(core.Packing, "_analyze"):
+        core.Packing._analyze = core.Packing.analyze
+        core.Packing.analyze = _analyze
+    return core
+
+
+def __getattr__(name):
+    """Loads the classes of the compiled module on first use (PEP 562)."""
+    if name in _CORE_NAMES:
+        return getattr(_load_core(), name)
+    raise AttributeError(f"module 'pebblepack' has no attribute '{name}'")
+
+
+def _toml_value(value, where):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if _math.isnan(value):
+            return "nan"
+        if _math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, (str, _os.PathLike)):
+        text = _os.fspath(value)
+        escaped = "".join(
+            "\\\\" if c == "\\" else '\\"' if c == '"' else
+            f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7f else c for c in text)
+        return f'"{escaped}"'
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return _toml_value(value.tolist(), where)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v, where) for v in value) + "]"
+    raise TypeError(f"{where}: cannot be written as a TOML value (got {type(value).__name__})")
+
+
+def to_toml(config):
+    """Returns the TOML text of a config dict ``{section: {key: value}}``.
+
+    Values may be bool, int, float, str (or a path), lists of these, or numpy arrays. Nothing is
+    checked here: pack() validates the text as the command line does.
+    """
+    lines = []
+    for section, keys in config.items():
+        if not isinstance(keys, dict):
+            raise TypeError(f"config section '{section}': must be a dict of keys "
+                            f"(got {type(keys).__name__})")
+        lines.append(f'["{section}"]' if not str(section).isidentifier() else f"[{section}]")
+        for key, value in keys.items():
+            name = str(key) if str(key).replace("_", "a").isalnum() else _toml_value(str(key), key)
+            lines.append(f"{name} = {_toml_value(value, f'{section}.{key}')}")
+    return "\n".join(lines) + "\n"
+
+
+def container_section(container):
+    """The ``[container]`` keys (a dict) of a container object (PeriodicBox, Box, Cylinder,
+    Annulus, Sphere); a dict is returned as it is. Meshes are given by their keys
+    (``{"shape": "mesh", "file": ..., "scale": ...}``)."""
+    if isinstance(container, dict):
+        return container
+    shape = container.shape
+    periodic = [axis for axis, p in zip("xyz", container.periodic_axes) if p]
+    if shape == "periodic_box":
+        return {"shape": "periodic_box"}
+    if shape == "box":
+        return {"shape": "box", "size": list(container.edges), "periodic": periodic}
+    if shape == "cylinder":
+        return {"shape": "cylinder", "radius": container.radius, "height": container.height,
+                "periodic": periodic}
+    if shape == "annulus":
+        return {"shape": "annulus", "inner_radius": container.inner_radius,
+                "outer_radius": container.outer_radius, "height": container.height,
+                "periodic": periodic}
+    if shape == "sphere":
+        return {"shape": "sphere", "radius": container.radius}
+    raise ValueError(f"config container: a {shape} container object cannot be written as keys; "
+                     "give its [container] keys as a dict")
+
+
+def _config_text(config):
+    """TOML text of a config dict whose "container" may be a container object and whose
+    "particles" may be a SizeDistribution."""
+    sections = {}
+    for section, keys in config.items():
+        if section == "container" and not isinstance(keys, dict):
+            keys = container_section(keys)
+        elif isinstance(keys, SizeDistribution):
+            keys = keys.section()
+        sections[section] = keys
+    return to_toml(sections)
+
+
+def _override_texts(overrides):
+    """``--set``-style texts from a list of "section.key=value" or a dict {"section.key": v}."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, str):
+        return [overrides]
+    if isinstance(overrides, dict):
+        return [f"{key}={_toml_value(value, key)}" for key, value in overrides.items()]
+    return [str(text) for text in overrides]
+
+
+def pack(config, overrides=None, progress=None):
+    """Packs spheres as ``pebblepack pack`` does and returns a :class:`Packing` (no files).
+
+    ``config`` is a TOML config file path, or a dict with the same sections and keys
+    (``{"container": {"shape": "cylinder", ...}, "particles": {...}, ...}``); relative paths in a
+    dict are taken from the working directory. In a dict, "container" may be a container object
+    (``Cylinder(24.45e-3, 46.3e-3)``) and "particles" a size distribution object
+    (``Binary(diameter=3e-3, size_ratio=3, large_volume_fraction=0.7, count=5000)``). ``overrides`` are ``--set`` texts:
+    a list of ``"section.key=value"`` strings or a dict ``{"section.key": value}``.
+    The same config and seed give exactly the positions of the command line.
+
+    ``progress``, if given, is called about every 16 000 iterations and at the end with a dict
+    (``iterations``, ``nominal_packing_fraction``, ``true_packing_fraction``). The run releases
+    the GIL; Ctrl-C (KeyboardInterrupt) stops it cleanly.
+
+    Raises ValueError for a bad config (the command line's message), OSError for files that
+    cannot be read, RuntimeError for anything else.
+    """
+    core = _load_core()
+    texts = _override_texts(overrides)
+    if isinstance(config, dict):
+        return core.pack_text(_config_text(config), "<dict>", texts, progress)
+    return core.pack_file(_os.fspath(config), texts, progress)
+
+
+def read(path, container=None, config=None, overrides=None):
+    """Reads a packing file: our CSV (header naming x, y, z, r or diameter) or ``x y z r`` text.
+
+    The packing's container is ``container`` (a PeriodicBox, Box, Cylinder, Annulus or Sphere),
+    or the ``[container]`` of ``config`` (a TOML path or dict, as for pack; its ``[analysis]`` and
+    ``[dem]`` sections are then used by analyze and write; a periodic_box takes its final edges
+    from the summary.json beside the file, as ``pebblepack analyze`` does), or None (analyze and
+    the DEM formats then need one). Raises ValueError for a malformed file.
+    """
+    core = _load_core()
+    path = _os.fspath(path)
+    if config is None:
+        return core.read(path, container)
+    if container is not None:
+        raise ValueError("read: give container or config, not both")
+    texts = _override_texts(overrides)
+    if isinstance(config, dict):
+        return core.read_with_text_config(path, _config_text(config), "<dict>", texts)
+    return core.read_with_file_config(path, _os.fspath(config), texts)
+
+
+def _analyze(self, overrides=None, **keys):
+    """Runs the structure analyses of ``pebblepack analyze`` and returns them as a dict.
+
+    ``keys`` are ``[analysis]`` keys (``bin_width=1e-4``, ``voronoi=False``, ...), ``overrides``
+    ``--set`` texts (``["analysis.bin_width=1e-4"]`` or a dict); they change the config's
+    [analysis] section (or the defaults for a packing read without a config). Returns a dict with
+    the fields of analysis.json — ``spheres``, ``mean_diameter``, ``packing_fraction``,
+    ``profiles`` (``radial``, ``axial``, ``wall_distance``: dicts of numpy arrays ``lower``,
+    ``upper``, ``sphere_volume``, ``bin_volume``, ``packing_fraction``), ``coordination``,
+    ``pair_correlation``, ``bond_order``, ``q6_histogram``, ``voronoi``,
+    ``local_packing_fraction_histogram``, ``sections``, ``projections``, ``notes`` — with the
+    per-sphere and per-bin values as numpy arrays (docs/python.md). Releases the GIL.
+    """
+    texts = _override_texts(overrides)
+    texts += [f"analysis.{key}={_toml_value(value, key)}" for key, value in keys.items()]
+    return self._analyze(texts)
+
+

@@ -1,0 +1,297 @@
+"""Tests of the Python bindings (pebblepack._core through the pebblepack package).
+
+Run by ctest (tests/CMakeLists.txt: python_bindings) as
+``PYTHONPATH=build/python PEBBLEPACK_CLI=build/pebblepack /usr/bin/python3 -m pytest``;
+the command line is the oracle: the bindings must give exactly its numbers and messages.
+"""
+
+import json
+import os
+import subprocess
+import _thread
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pebblepack
+
+CLI = os.environ.get("PEBBLEPACK_CLI", "")
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+needs_cli = pytest.mark.skipif(not os.path.isfile(CLI), reason="PEBBLEPACK_CLI not set")
+
+PERIODIC = {
+    "container": {"shape": "periodic_box"},
+    "particles": {"distribution": "binary", "count": 300, "diameters": [2e-3, 1e-3],
+                  "volume_fractions": [0.5, 0.5]},
+    "jodrey_tory": {"seed": 11},
+}
+
+CYLINDER = {
+    "container": {"shape": "cylinder", "radius": 6e-3, "height": 8e-3},
+    "particles": {"diameter": 1.5e-3, "packing_fraction": 0.6},
+    "jodrey_tory": {"seed": 3, "contraction_rate": 1e-3},
+    "analysis": {"figures": False},
+}
+
+
+def run_cli(*args):
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
+
+
+def write_config(tmp_path, config, name="config.toml"):
+    path = tmp_path / name
+    path.write_text(pebblepack.to_toml(config))
+    return path
+
+
+def read_csv(path):
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    return data[:, 1:4], data[:, 4]
+
+
+@needs_cli
+def test_same_seed_same_positions_as_cli(tmp_path):
+    config = write_config(tmp_path, PERIODIC)
+    result = run_cli("pack", config, "-o", tmp_path / "out", "--no-analysis", "--quiet",
+                     "--set", "jodrey_tory.seed=12")
+    assert result.returncode == 0, result.stderr
+    positions, radii = read_csv(tmp_path / "out" / "packing.csv")
+    from_dict = pebblepack.pack(PERIODIC, overrides={"jodrey_tory.seed": 12})
+    from_file = pebblepack.pack(config, overrides=["jodrey_tory.seed=12"])
+    for packing in (from_dict, from_file):
+        assert packing.positions.shape == (300, 3)
+        assert packing.positions.dtype == np.float64
+        np.testing.assert_array_equal(packing.positions, positions)  # exactly
+        np.testing.assert_array_equal(packing.radii, radii)
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert from_dict.summary["iterations"] == summary["iterations"]
+    assert from_dict.summary["packing_fraction"] == summary["packing_fraction"]
+    assert from_dict.summary["box_edges"] == summary["box_edges"]
+    # The container is the periodic box at its final edges.
+    assert isinstance(from_dict.container, pebblepack.PeriodicBox)
+    assert list(from_dict.container.edges) == summary["box_edges"]
+
+
+def test_other_seed_other_positions():
+    a = pebblepack.pack(PERIODIC)
+    b = pebblepack.pack(PERIODIC, overrides=["jodrey_tory.seed=99"])
+    assert not np.array_equal(a.positions, b.positions)
+    # a periodic packing is analysed in its box at the final edges
+    analysis = a.analyze(voronoi=False)
+    assert analysis["packing_fraction"] == pytest.approx(a.summary["packing_fraction"], rel=1e-12)
+    assert "wall_distance" not in analysis["profiles"]
+
+
+@needs_cli
+def test_analysis_equals_cli_analysis_json(tmp_path):
+    config = write_config(tmp_path, CYLINDER)
+    result = run_cli("pack", config, "-o", tmp_path / "out", "--quiet")
+    assert result.returncode == 0, result.stderr
+    cli = json.loads((tmp_path / "out" / "analysis" / "analysis.json").read_text())
+    packing = pebblepack.pack(config)
+    a = packing.analyze()
+    assert a["spheres"] == cli["spheres"] == len(packing)
+    for key in ("mean_diameter", "packing_fraction"):
+        assert a[key] == cli[key], key
+    for key in ("interior_count", "mean", "contact_count", "wall_contact_count"):
+        assert a["coordination"][key] == cli["coordination"][key], key
+    for key in ("interior_count", "mean_neighbours", "mean_q4", "mean_q6", "global_q4",
+                "global_q6"):
+        assert a["bond_order"][key] == cli["bond_order"][key], key
+    for key in ("reference_count", "number_density"):
+        assert a["pair_correlation"][key] == cli["pair_correlation"][key], key
+    assert a["voronoi"]["total_volume"] == cli["voronoi"]["total_volume"]
+    assert [s["height"] for s in a["sections"]] == [s["height"] for s in cli["sections"]]
+    assert [len(s["x"]) for s in a["sections"]] == [s["circles"] for s in cli["sections"]]
+    # The radial profile, bin by bin, against the CLI's CSV.
+    radial = np.genfromtxt(tmp_path / "out" / "analysis" / "profile_radial.csv", delimiter=",",
+                           names=True)
+    np.testing.assert_array_equal(a["profiles"]["radial"]["lower"], radial["lower"])
+    np.testing.assert_array_equal(a["profiles"]["radial"]["packing_fraction"],
+                                  radial["packing_fraction"])
+    # Per-sphere arrays are aligned with the spheres.
+    assert a["coordination"]["contacts"].shape == (len(packing),)
+    assert a["coordination"]["interior"].dtype == np.bool_
+    assert a["coordination"]["interior"].sum() == cli["coordination"]["interior_count"]
+    # Reading the CLI's packing with the config gives the same analysis.
+    again = pebblepack.read(tmp_path / "out" / "packing.csv", config=config).analyze()
+    assert again["bond_order"]["global_q6"] == cli["bond_order"]["global_q6"]
+
+
+def test_analyze_keywords_change_parameters():
+    packing = pebblepack.pack(CYLINDER)
+    default = packing.analyze(voronoi=False)
+    assert default["voronoi"] is None
+    coarse = packing.analyze(voronoi=False, bin_width=2e-4)
+    assert len(coarse["profiles"]["axial"]["lower"]) == 40  # height 8e-3 / 2e-4
+    assert len(default["profiles"]["axial"]["lower"]) != 40
+    assert coarse["packing_fraction"] == default["packing_fraction"]
+    with pytest.raises(ValueError, match="analysis.bin_width"):
+        packing.analyze(bin_width=-1.0)
+    with pytest.raises(ValueError, match="binwidth"):
+        packing.analyze(binwidth=1e-4)
+
+
+def test_write_read_round_trip(tmp_path):
+    packing = pebblepack.pack(CYLINDER)
+    for fmt, name in (("csv", "p.csv"), ("yade", "p.xyzr")):
+        written = packing.write(tmp_path / name, format=fmt)
+        assert [os.fspath(p) for p in written] == [os.fspath(tmp_path / name)]
+        back = pebblepack.read(tmp_path / name, container=packing.container)
+        np.testing.assert_array_equal(back.positions, packing.positions)
+        np.testing.assert_array_equal(back.radii, packing.radii)
+        np.testing.assert_array_equal(back.ids, np.arange(1, len(packing) + 1))
+        # the same analysis from the file as from the packing
+        assert back.analyze(voronoi=False)["coordination"]["mean"] == \
+            packing.analyze(voronoi=False)["coordination"]["mean"]
+    written = packing.write(tmp_path / "p.vtp", format="vtk")
+    assert all(p.exists() for p in written) and len(written) == 2
+    written = packing.write(tmp_path / "p.data", format="lammps")
+    assert "Atoms" in written[0].read_text()
+
+
+def test_containers_from_python():
+    cylinder = pebblepack.Cylinder(0.02, 0.05)
+    assert cylinder.radius == 0.02 and cylinder.height == 0.05
+    assert cylinder.volume == pytest.approx(np.pi * 0.02**2 * 0.05, rel=1e-14)
+    assert cylinder.signed_distance((0.0, 0.0, 0.025)) == pytest.approx(0.02)
+    annulus = pebblepack.Annulus(0.01, 0.02, 0.03, periodic_z=True)
+    assert annulus.periodic_axes == [False, False, True]
+    assert pebblepack.Sphere(0.5).volume == pytest.approx(4 / 3 * np.pi * 0.125)
+    assert pebblepack.Box((1, 2, 3), periodic=(True, False, False)).volume == pytest.approx(6)
+    assert pebblepack.PeriodicBox().edges == [1.0, 1.0, 1.0]
+    with pytest.raises(ValueError):
+        pebblepack.Cylinder(-1.0, 1.0)
+    # a packing built from numpy arrays, analysed in a Python container
+    rng = np.random.default_rng(1)
+    positions = rng.uniform(0.1, 0.9, size=(50, 3))
+    packing = pebblepack.Packing(positions, np.full(50, 0.01), pebblepack.Box((1, 1, 1)))
+    assert packing.analyze(voronoi=False)["spheres"] == 50
+
+
+@needs_cli
+def test_bad_inputs_raise_documented_types(tmp_path):
+    bad = dict(CYLINDER, particles={"diameter": -1.0, "count": 10})
+    path = write_config(tmp_path, bad)
+    cli = run_cli("pack", path, "-o", tmp_path / "out", "--quiet")
+    assert cli.returncode == 2
+    with pytest.raises(ValueError) as error:
+        pebblepack.pack(path)
+    assert cli.stderr.strip() == "error: " + str(error.value)  # the CLI's message
+    with pytest.raises(ValueError, match="does-not-exist"):
+        pebblepack.pack(tmp_path / "does-not-exist.toml")
+    with pytest.raises(ValueError):
+        pebblepack.read(tmp_path / "does-not-exist.csv")
+    (tmp_path / "garbage.csv").write_text("id,x,y\n1,2,3\n")
+    with pytest.raises(ValueError, match="garbage.csv"):
+        pebblepack.read(tmp_path / "garbage.csv")
+    packing = pebblepack.pack(CYLINDER)
+    with pytest.raises(ValueError, match="format"):
+        packing.write(tmp_path / "p.xyz", format="xyz")
+    with pytest.raises(OSError):
+        packing.write(tmp_path / "missing-folder" / "p.csv")
+    with pytest.raises(ValueError, match="container"):
+        pebblepack.Packing(packing.positions, packing.radii).analyze()
+    with pytest.raises(TypeError):
+        pebblepack.pack({"container": {"shape": object()}})
+
+
+def test_dict_config_unknown_key_is_named():
+    config = dict(CYLINDER, jodrey_tory={"seed": 3, "contraction_rte": 1e-3})
+    with pytest.raises(ValueError, match="contraction_rte") as error:
+        pebblepack.pack(config)
+    assert "contraction_rate" in str(error.value)  # did you mean
+    with pytest.raises(ValueError, match="partcles"):
+        pebblepack.pack(dict(CYLINDER, partcles={}))
+
+
+def test_progress_callback_and_interrupt():
+    reports = []
+    packing = pebblepack.pack(PERIODIC, progress=reports.append)
+    assert reports, "called at least at the end"
+    assert reports[-1]["iterations"] == packing.summary["iterations"]
+    assert all(0 < r["nominal_packing_fraction"] for r in reports)
+
+    def stop(_):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        pebblepack.pack(CYLINDER, progress=stop)
+
+    calls = []
+
+    def ctrl_c(report):  # what Ctrl-C does: a SIGINT seen at the next check
+        calls.append(report)
+        _thread.interrupt_main()
+
+    big = dict(CYLINDER, particles={"diameter": 1e-3, "packing_fraction": 0.6})
+    with pytest.raises(KeyboardInterrupt):
+        pebblepack.pack(big, progress=ctrl_c)
+    assert len(calls) == 1  # stopped at the check after the first report
+
+
+def test_sigint_stops_a_long_run_cleanly(tmp_path):
+    """A real SIGINT (Ctrl-C) to a process packing the X-ray cylinder: KeyboardInterrupt."""
+    import signal
+    import sys
+    script = tmp_path / "long_run.py"
+    script.write_text(
+        "import sys, pebblepack\n"
+        "def started(report):\n"
+        "    print('started', flush=True)\n"
+        "try:\n"
+        f"    pebblepack.pack({os.fspath(EXAMPLES / 'xray_cylinder.toml')!r}, progress=started)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n")
+    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "started"
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=60)
+    assert child.returncode == 0
+    assert out.split()[-1] == "interrupted"
+
+
+def test_container_and_distribution_objects_pack_as_their_keys():
+    objects = {
+        "container": pebblepack.Cylinder(6e-3, 8e-3),
+        "particles": pebblepack.Binary(diameter=2e-3, size_ratio=2, large_volume_fraction=0.6,
+                                       count=200),
+        "jodrey_tory": {"seed": 5, "contraction_rate": 1e-2},
+    }
+    keys = {
+        "container": {"shape": "cylinder", "radius": 6e-3, "height": 8e-3},
+        "particles": {"distribution": "binary", "diameter": 2e-3, "size_ratio": 2,
+                      "large_volume_fraction": 0.6, "count": 200},
+        "jodrey_tory": {"seed": 5, "contraction_rate": 1e-2},
+    }
+    a = pebblepack.pack(objects)
+    b = pebblepack.pack(keys)
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.radii, b.radii)
+    for container in [pebblepack.PeriodicBox(), pebblepack.Box([1.0, 2.0, 3.0], [True, False, True]),
+                      pebblepack.Annulus(1.0, 2.0, 3.0, True), pebblepack.Sphere(2.5)]:
+        section = pebblepack.container_section(container)
+        assert section["shape"] == container.shape
+    assert pebblepack.container_section(
+        pebblepack.Box([1.0, 2.0, 3.0], [True, False, True]))["periodic"] == ["x", "z"]
+
+
+def test_distribution_diameters_are_those_pack_uses():
+    lognormal = pebblepack.Lognormal(mean_diameter=1e-3, std_diameter=2e-4, min_diameter=5e-4,
+                                     max_diameter=2e-3, count=300)
+    diameters = lognormal.diameters(seed=4)
+    assert diameters.shape == (300,)
+    assert np.all((diameters >= 5e-4) & (diameters <= 2e-3))
+    assert np.array_equal(diameters, lognormal.diameters(seed=4))
+    assert not np.array_equal(diameters, lognormal.diameters(seed=5))
+    # A periodic box keeps the requested diameters: the packing's are the same, as a set.
+    packing = pebblepack.pack({"container": pebblepack.PeriodicBox(), "particles": lognormal,
+                               "jodrey_tory": {"seed": 4, "contraction_rate": 1e-2}})
+    assert np.allclose(np.sort(2 * packing.radii), np.sort(diameters), rtol=1e-12, atol=0)
+    binary = pebblepack.Binary(diameters=[3e-3, 1e-3], volume_fractions=[0.7, 0.3])
+    assert len(binary.diameters(count=100)) == 100
+    with pytest.raises(ValueError, match="volume_fractions"):
+        pebblepack.Discrete(diameters=[2e-3, 1e-3], volume_fractions=[0.5, 0.6],
+                            count=10).diameters()
