@@ -36,21 +36,20 @@ double ball_volume(double r) { return 4.0 / 3.0 * PI * r * r * r; }
 // Quadrature: Gauss-Legendre on [0, 1] after the substitution u = (1 - cos phi) / 2. Between two
 // breakpoints the slice areas below are analytic in t except for half-integer powers of the
 // distance to either end (tangencies, the poles of the sphere); the substitution makes them
-// analytic in phi, so the rule converges exponentially (docs/_drafts/profiles.md).
+// analytic in phi, so the rule converges exponentially (docs/analysis.md).
 // ---------------------------------------------------------------------------------------------
 
 constexpr int GAUSS_POINTS = 16;
 
-struct MappedRule {
-  std::array<double, GAUSS_POINTS> u{};       ///< nodes in [0, 1]
-  std::array<double, GAUSS_POINTS> weight{};  ///< weights, summing to 1
+struct GaussRule {
+  std::vector<double> u;       ///< nodes in [0, 1]
+  std::vector<double> weight;  ///< weights, summing to 1
 };
 
-MappedRule make_mapped_rule() {
-  MappedRule rule;
-  const int n = GAUSS_POINTS;
+/// n-point Gauss-Legendre on [0, 1], optionally after u = (1 - cos phi) / 2.
+GaussRule make_gauss_rule(int n, bool mapped) {
+  GaussRule rule;
   for (int i = 0; i < n; ++i) {
-    // Newton on P_n from the Chebyshev guess.
     double x = std::cos(PI * (i + 0.75) / (n + 0.5));
     double derivative = 0.0;
     for (int iteration = 0; iteration < 100; ++iteration) {
@@ -67,15 +66,21 @@ MappedRule make_mapped_rule() {
       if (std::abs(step) < 1e-16) break;
     }
     const double w = 2.0 / ((1.0 - x * x) * derivative * derivative);
-    const double phi = PI * (1.0 + x) / 2.0;  // [-1, 1] -> [0, pi]
-    rule.u[i] = (1.0 - std::cos(phi)) / 2.0;
-    rule.weight[i] = w * (PI / 2.0) * std::sin(phi) / 2.0;
+    if (mapped) {
+      const double phi = PI * (1.0 + x) / 2.0;
+      rule.u.push_back((1.0 - std::cos(phi)) / 2.0);
+      rule.weight.push_back(w * (PI / 2.0) * std::sin(phi) / 2.0);
+    } else {
+      rule.u.push_back(0.5 * (1.0 + x));
+      rule.weight.push_back(0.5 * w);
+    }
   }
   return rule;
 }
 
-const MappedRule& mapped_rule() {
-  static const MappedRule rule = make_mapped_rule();
+/// The 16-point rule of the slice integrals, after the cosine substitution.
+const GaussRule& mapped_rule() {
+  static const GaussRule rule = make_gauss_rule(GAUSS_POINTS, true);
   return rule;
 }
 
@@ -102,7 +107,7 @@ double slice_integral(double r, double t_lower, double t_upper, const double* cr
     if (!symmetric && -t > lo && -t < hi) cuts[n_cuts++] = -t;
   }
   std::sort(cuts.begin(), cuts.begin() + n_cuts);
-  const MappedRule& rule = mapped_rule();
+  const GaussRule& rule = mapped_rule();
   double sum = 0.0;
   for (int piece = 0; piece + 1 < n_cuts; ++piece) {
     const double t0 = cuts[piece];
@@ -216,43 +221,6 @@ double shell_area(double rho, double s, double r) {
 
 constexpr int SHELL_PLAIN_POINTS = 4;
 constexpr int SHELL_MAPPED_POINTS = 8;
-
-struct GaussRule {
-  std::vector<double> u;       ///< nodes in [0, 1]
-  std::vector<double> weight;  ///< weights, summing to 1
-};
-
-/// n-point Gauss-Legendre on [0, 1], optionally after u = (1 - cos phi) / 2.
-GaussRule make_gauss_rule(int n, bool mapped) {
-  GaussRule rule;
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(PI * (i + 0.75) / (n + 0.5));
-    double derivative = 0.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0;
-      double p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = n * (x * p1 - p0) / (x * x - 1.0);
-      const double step = p1 / derivative;
-      x -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    const double w = 2.0 / ((1.0 - x * x) * derivative * derivative);
-    if (mapped) {
-      const double phi = PI * (1.0 + x) / 2.0;
-      rule.u.push_back((1.0 - std::cos(phi)) / 2.0);
-      rule.weight.push_back(w * (PI / 2.0) * std::sin(phi) / 2.0);
-    } else {
-      rule.u.push_back(0.5 * (1.0 + x));
-      rule.weight.push_back(0.5 * w);
-    }
-  }
-  return rule;
-}
 
 const GaussRule& shell_rule(bool mapped) {
   static const GaussRule plain = make_gauss_rule(SHELL_PLAIN_POINTS, false);
@@ -809,7 +777,7 @@ double ball_within_planes(double r, const LocalPlane* planes, int n_planes, doub
   }
   // The ball's poles are square-root ends of the slice radius.
   std::sort(cuts.begin(), cuts.begin() + n_cuts);
-  const MappedRule& rule = mapped_rule();
+  const GaussRule& rule = mapped_rule();
   double volume = 0.0;
   for (int piece = 0; piece + 1 < n_cuts; ++piece) {
     const double t0 = cuts[piece];

@@ -93,11 +93,9 @@ AnalysisConfig ConfigReader::read_analysis() const {
 }
 
 AnalyzeConfig ConfigReader::read_for_analysis() {
-  check_names();
   AnalyzeConfig config;
   config.source = source_;
-  config.container = read_container();
-  check_reserved();
+  config.container = read_checked_container();
   config.analysis = read_analysis();
   return config;
 }

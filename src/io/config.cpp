@@ -285,12 +285,17 @@ void ConfigReader::apply(const std::string& text) {
   overridden_[full] = text;
 }
 
-PackConfig ConfigReader::read() {
+ContainerConfig ConfigReader::read_checked_container() const {
   check_names();
+  ContainerConfig container = read_container();
+  check_reserved();
+  return container;
+}
+
+PackConfig ConfigReader::read() {
   PackConfig config;
   config.source = source_;
-  config.container = read_container();
-  check_reserved();
+  config.container = read_checked_container();
   const Sampler sample = read_particles(config);
   config.jodrey_tory = read_jodrey_tory();
   if (sample) {

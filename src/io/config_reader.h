@@ -83,6 +83,10 @@ class ConfigReader {
   /// The validated config.
   PackConfig read();
 
+  /// Every key name checked (unknown and reserved keys), then [container] read: the start of
+  /// every config read.
+  ContainerConfig read_checked_container() const;
+
   /// The validated [container] and [analysis] sections (all key names checked).
   AnalyzeConfig read_for_analysis();
 

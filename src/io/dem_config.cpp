@@ -88,11 +88,9 @@ std::vector<std::string> ConfigReader::read_output_formats() const {
 }
 
 ConvertConfig ConfigReader::read_for_convert() {
-  check_names();
   ConvertConfig config;
   config.source = source_;
-  config.container = read_container();
-  check_reserved();
+  config.container = read_checked_container();
   config.dem = read_dem();
   return config;
 }
