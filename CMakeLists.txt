@@ -43,6 +43,7 @@ add_library(pebblepack
   src/packing/jodrey_tory_parameters.cpp
   src/packing/packing.cpp
   src/packing/jodrey_tory.cpp
+  src/packing/run_control.cpp
   src/packing/overlap_check.cpp
 )
 add_library(pebblepack::pebblepack ALIAS pebblepack)
@@ -93,6 +94,7 @@ add_library(pebblepack_io
   src/io/diameters_file.cpp
   src/io/sieve_table.cpp
   src/io/atomic_file.cpp
+  src/io/checkpoint_file.cpp
   src/io/stl_reader.cpp
   src/io/dem_config.cpp
   src/io/sphere_types.cpp
@@ -108,7 +110,7 @@ target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlpl
                       PRIVATE pebblepack_warnings)
 
 add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
-               apps/pebblepack/figures.cpp)
+               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp)
 set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
 target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
 # The figures package (python/pebblepack) is run from the source tree.

@@ -22,13 +22,16 @@
 #include "pebblepack/geometry/sphere.h"
 #include "pebblepack/io/analysis_output.h"
 #include "pebblepack/io/atomic_file.h"
+#include "pebblepack/io/checkpoint_file.h"
 #include "pebblepack/io/config.h"
 #include "pebblepack/io/export_formats.h"
 #include "pebblepack/io/packing_csv.h"
 #include "pebblepack/io/summary_json.h"
 #include "pebblepack/io/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
+#include "pebblepack/packing/run_control.h"
 #include "figures.h"
+#include "interrupt.h"
 #include "progress_bar.h"
 
 namespace {
@@ -37,16 +40,19 @@ using namespace pebblepack;
 namespace fs = std::filesystem;
 
 /// Exit codes: success, internal error, bad input (config, files, command line), target packing
-/// fraction not reached (the best packing found is written all the same).
+/// fraction not reached (the best packing found is written all the same), stopped by a run limit
+/// (the packing so far and a checkpoint are written); a signal gives 128 + its number.
 constexpr int EXIT_OK = 0;
 constexpr int EXIT_INTERNAL = 1;
 constexpr int EXIT_BAD_INPUT = 2;
 constexpr int EXIT_NOT_REACHED = 3;
+constexpr int EXIT_STOPPED = 4;
 
 struct PackOptions {
   std::string config;
   std::string output;
   std::vector<std::string> overrides;
+  std::string resume;  ///< --resume DIR: continue the run whose checkpoint is in DIR
   bool quiet = false;
   bool no_analysis = false;
 };
@@ -78,12 +84,20 @@ CLI::App* add_pack_command(CLI::App& app, PackOptions& options) {
   pack->add_flag("-q,--quiet", options.quiet, "Print nothing unless there is an error");
   pack->add_flag("--no-analysis", options.no_analysis,
                  "Do not analyse the packing (same as analysis.enabled = false)");
+  pack->add_option("--resume", options.resume,
+                   "Continue the interrupted or stopped run whose checkpoint is in DIR (same "
+                   "config; DIR becomes the output directory)")
+      ->type_name("DIR");
   pack->footer(
       "Writes DIR/packing.csv and DIR/summary.json, the formats of output.formats beside them\n"
       "(docs/dem.md), and the structure analysis with its figures in DIR/analysis\n"
       "(docs/analysis.md). Config keys: see README.md.\n"
+      "Long runs write DIR/checkpoint.bin every output.checkpoint_seconds; SIGINT (Ctrl-C) or\n"
+      "SIGTERM writes one and stops; --resume DIR goes on from it (docs/reliability.md).\n"
       "Exit codes: 0 success, 1 internal error, 2 bad input (config, files, command line),\n"
-      "3 target packing fraction not reached (the best packing found is written).");
+      "3 target packing fraction not reached (the best packing found is written), 4 stopped\n"
+      "by jodrey_tory.max_iterations or max_seconds (packing so far and checkpoint written),\n"
+      "130 SIGINT, 143 SIGTERM (checkpoint written, nothing else).");
   return pack;
 }
 
@@ -197,12 +211,14 @@ void print_summary(const io::PackConfig& config, const packing::Packing& result,
 
 /// Analyses `spheres` in `container`, writes the results into `directory` (created if missing;
 /// nothing is left there on failure) and draws the figures if `figures`. Prints a summary unless
-/// `quiet`; a failure to draw the figures is a warning, the numbers stand.
+/// `quiet`; a failure to draw the figures is a warning, the numbers stand. Writes nothing if
+/// interrupted (cli::interrupt_flag) while analysing.
 void analyze_and_write(const analysis::Spheres& spheres, const geometry::Container& container,
                        const io::AnalysisConfig& config, const io::ContainerConfig& container_config,
                        const fs::path& directory, const std::vector<std::int64_t>& ids,
                        bool figures, bool quiet) {
   const analysis::Analysis result = analysis::analyze(spheres, container, config.parameters);
+  if (cli::interrupt_flag().load() != 0) return;
   const io::OutputDirectory created = io::prepare_output_directory(directory);
   std::vector<fs::path> files;
   try {
@@ -290,22 +306,87 @@ int run_convert(const ConvertOptions& options) {
   return EXIT_OK;
 }
 
+/// The command that resumes this run: the same config and overrides, --resume DIR.
+std::string resume_command(const PackOptions& options, const fs::path& directory) {
+  std::string command = fmt::format("pebblepack pack {}", options.config);
+  for (const std::string& o : options.overrides) command += fmt::format(" --set '{}'", o);
+  return command + fmt::format(" --resume {}", directory.string());
+}
+
+/// The engine of a new run, or with --resume the run of DIR's checkpoint (checked to be this
+/// config's run).
+packing::JodreyTory make_engine(const io::PackConfig& config, const PackOptions& options,
+                                const fs::path& checkpoint_path) {
+  if (options.resume.empty()) {
+    // A periodic box comes at unit edges; its final edges follow from the packing (DESIGN.md 1).
+    return {*config.container.container, config.diameters, config.jodrey_tory};
+  }
+  const packing::JodreyToryCheckpoint checkpoint = io::read_checkpoint_file(checkpoint_path);
+  try {
+    return {*config.container.container, config.diameters, config.jodrey_tory, checkpoint};
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("--resume {}: {}", options.resume, e.what()));
+  }
+}
+
 int run_pack(const PackOptions& options) {
   io::PackConfig config = io::read_pack_config(options.config, options.overrides);
-  if (!options.output.empty()) config.output_directory = options.output;
+  if (!options.resume.empty()) {
+    if (!options.output.empty() && fs::path(options.output) != fs::path(options.resume)) {
+      throw std::invalid_argument(fmt::format(
+          "--resume {} continues in its own directory; -o {} names another", options.resume,
+          options.output));
+    }
+    config.output_directory = options.resume;
+    if (!fs::is_regular_file(config.output_directory / io::CHECKPOINT_FILE_NAME)) {
+      throw std::invalid_argument(fmt::format(
+          "--resume {}: no checkpoint '{}' there (a run that finished removes its checkpoint)",
+          options.resume, (config.output_directory / io::CHECKPOINT_FILE_NAME).string()));
+    }
+  } else if (!options.output.empty()) {
+    config.output_directory = options.output;
+  }
+  const fs::path checkpoint_path = config.output_directory / io::CHECKPOINT_FILE_NAME;
   const io::OutputDirectory directory = io::prepare_output_directory(config.output_directory);
   packing::Packing result;
+  packing::RunEnd end = packing::RunEnd::finished;
   try {
-    // A periodic box comes at unit edges; its final edges follow from the packing (DESIGN.md 1).
-    packing::JodreyTory engine(*config.container.container, config.diameters, config.jodrey_tory);
+    if (options.resume.empty() && fs::exists(checkpoint_path) && !options.quiet) {
+      fmt::print(stderr,
+                 "note: {} holds the checkpoint of an earlier run; this new run replaces it (to "
+                 "continue that run instead: {})\n",
+                 checkpoint_path.string(), resume_command(options, config.output_directory));
+    }
+    packing::JodreyTory engine = make_engine(config, options, checkpoint_path);
     cli::ProgressBar progress(cli::ProgressBar::wanted(options.quiet));
+    const auto write_checkpoint = [&](const packing::JodreyTory& e) {
+      io::write_checkpoint_file(checkpoint_path, e.checkpoint());
+    };
+    packing::RunControl control;
+    control.limits = config.limits;
+    control.checkpoint_seconds = config.checkpoint_seconds;
+    control.checkpoint = write_checkpoint;
+    control.interrupt = &cli::interrupt_flag();
+    control.observer = &progress;
     const auto start = std::chrono::steady_clock::now();
-    result = engine.run(&progress);
+    end = packing::advance(engine, control);
     const double wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
+    if (end != packing::RunEnd::finished) write_checkpoint(engine);
+    if (end == packing::RunEnd::interrupted) {
+      const int signal = cli::interrupt_flag().load();
+      fmt::print(stderr,
+                 "pebblepack: interrupted by {} after {} iterations; checkpoint written to {}\n"
+                 "  continue with: {}\n",
+                 cli::signal_name(signal), engine.iterations(), checkpoint_path.string(),
+                 resume_command(options, config.output_directory));
+      return cli::interrupt_exit_code(signal);
+    }
+    result = engine.finish();
 
-    // Written whatever the status: a target not reached still leaves a valid packing, the best.
+    // Written whatever the status: a target not reached still leaves a valid packing, the best;
+    // a stopped run its state so far.
     const fs::path csv = config.output_directory / "packing.csv";
     const fs::path summary = config.output_directory / "summary.json";
     io::AtomicFileSet files;
@@ -330,12 +411,17 @@ int run_pack(const PackOptions& options) {
                      {spheres, packed, config.dem}, written);
     }
     files.commit();
+    // A finished run needs its checkpoint no more; a stopped one keeps it for --resume.
+    if (end == packing::RunEnd::finished) {
+      std::error_code ignored;
+      fs::remove(checkpoint_path, ignored);
+    }
     if (!options.quiet) print_summary(config, result, wall_seconds, written);
   } catch (...) {
     io::remove_created_directories(directory);
     throw;
   }
-  if (config.analysis.enabled && !options.no_analysis) {
+  if (config.analysis.enabled && !options.no_analysis && cli::interrupt_flag().load() == 0) {
     // The container as packed: a periodic box at its final edges, a fixed one as given.
     const geometry::PeriodicBox final_box(result.box_edges);
     const geometry::Container& container = config.container.container->scales_with_packing()
@@ -345,6 +431,21 @@ int run_pack(const PackOptions& options) {
     analyze_and_write(spheres, container, config.analysis, config.container,
                       config.output_directory / "analysis", {}, config.analysis.figures,
                       options.quiet);
+  }
+  if (const int signal = cli::interrupt_flag().load(); signal != 0) {
+    // The packing is written; only the analysis is left out.
+    fmt::print(stderr, "pebblepack: interrupted by {}; the packing is written, its analysis is "
+                       "not\n", cli::signal_name(signal));
+    return cli::interrupt_exit_code(signal);
+  }
+  if (end == packing::RunEnd::limit_reached) {
+    fmt::print(stderr,
+               "pebblepack: stopped by a run limit after {} iterations (jodrey_tory.max_iterations "
+               "{}, max_seconds {:g}); the packing so far is written with status \"stopped\", "
+               "the checkpoint is {}\n  continue with: {} (raise or clear the limit with --set)\n",
+               result.iterations, config.limits.max_iterations, config.limits.max_seconds,
+               checkpoint_path.string(), resume_command(options, config.output_directory));
+    return EXIT_STOPPED;
   }
   if (result.status == packing::PackingStatus::not_reached) {
     fmt::print(stderr,
@@ -389,7 +490,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (pack->parsed()) return run_pack(pack_options);
+    if (pack->parsed()) {
+      cli::install_interrupt_handlers();
+      return run_pack(pack_options);
+    }
     if (analyze->parsed()) return run_analyze(analyze_options);
     if (convert->parsed()) return run_convert(convert_options);
     return EXIT_INTERNAL;

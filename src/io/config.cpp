@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -59,7 +60,9 @@ const std::vector<SectionSpec>& schema() {
        {{"contraction_rate", ""},
         {"move_exponent", ""},
         {"seed", ""},
-        {"target_packing_fraction", ""}}},
+        {"target_packing_fraction", ""},
+        {"max_iterations", ""},
+        {"max_seconds", ""}}},
       {"analysis",
        {{"enabled", ""},
         {"figures", ""},
@@ -82,7 +85,7 @@ const std::vector<SectionSpec>& schema() {
         {"restitution", ""},
         {"friction", ""},
         {"timestep", ""}}},
-      {"output", {{"directory", ""}, {"formats", ""}}},
+      {"output", {{"directory", ""}, {"formats", ""}, {"checkpoint_seconds", ""}}},
   };
   return sections;
 }
@@ -298,6 +301,7 @@ PackConfig ConfigReader::read() {
   config.container = read_checked_container();
   const Sampler sample = read_particles(config);
   config.jodrey_tory = read_jodrey_tory();
+  config.limits = read_run_limits();
   if (sample) {
     core::RandomEngine engine =
         core::make_random_engine(config.jodrey_tory.seed, SIZE_DISTRIBUTION_STREAM);
@@ -310,6 +314,15 @@ PackConfig ConfigReader::read() {
     const std::string dir = string_value("output.directory", *n);
     if (dir.empty()) fail("output.directory", n, "output.directory must not be empty");
     config.output_directory = dir;
+  }
+  if (const toml::node* n = find("output", "checkpoint_seconds")) {
+    const std::string key = "output.checkpoint_seconds";
+    config.checkpoint_seconds = number_value(key, *n, "a number of seconds >= 0");
+    if (!(config.checkpoint_seconds >= 0.0) || !std::isfinite(config.checkpoint_seconds)) {
+      fail(key, n,
+           fmt::format("{} must be a finite number of seconds >= 0 (0: no checkpoints; got {})",
+                       key, show(*n)));
+    }
   }
   return config;
 }
@@ -447,6 +460,28 @@ std::vector<double> ConfigReader::numbers_value(const std::string& full, const t
     values.push_back(number_value(full, element));
   }
   return values;
+}
+
+packing::RunLimits ConfigReader::read_run_limits() const {
+  packing::RunLimits limits;
+  if (const toml::node* n = find("jodrey_tory", "max_iterations")) {
+    const std::string key = "jodrey_tory.max_iterations";
+    const std::int64_t m = integer_value(key, *n, "an integer >= 0");
+    if (m < 0) {
+      fail(key, n, fmt::format("{} must be an integer >= 0 (0: no limit; got {})", key, show(*n)));
+    }
+    limits.max_iterations = static_cast<std::uint64_t>(m);
+  }
+  if (const toml::node* n = find("jodrey_tory", "max_seconds")) {
+    const std::string key = "jodrey_tory.max_seconds";
+    limits.max_seconds = number_value(key, *n, "a number of seconds >= 0");
+    if (!(limits.max_seconds >= 0.0) || !std::isfinite(limits.max_seconds)) {
+      fail(key, n,
+           fmt::format("{} must be a finite number of seconds >= 0 (0: no limit; got {})", key,
+                       show(*n)));
+    }
+  }
+  return limits;
 }
 
 packing::JodreyToryParameters ConfigReader::read_jodrey_tory() const {

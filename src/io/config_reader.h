@@ -130,6 +130,8 @@ class ConfigReader {
 
   /// Reads [jodrey_tory]: the algorithm parameters, validated.
   packing::JodreyToryParameters read_jodrey_tory() const;
+  /// [jodrey_tory] max_iterations and max_seconds.
+  packing::RunLimits read_run_limits() const;
 
   // analysis_config.cpp: [analysis].
 

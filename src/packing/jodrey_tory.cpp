@@ -112,9 +112,11 @@ std::uint32_t morton_code(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 /// Everything a Jodrey-Tory run keeps between iterations.
 class JodreyToryState {
  public:
+  /// A new run (from `start_centres`, or drawn ones if empty), or with `restore` the run it
+  /// was taken from.
   JodreyToryState(const geometry::Container& container, std::vector<double> diameters,
                   const JodreyToryParameters& parameters, std::vector<Vec3> start_centres,
-                  double outer_radius_scale);
+                  double outer_radius_scale, const JodreyToryCheckpoint* restore = nullptr);
 
   /// Step 6: r~_out <= r~_in, within STOP_TOLERANCE relative. Exactly, rounding can leave r~_out
   /// a few ulp above r~_in with phi_n - phi_t rounded to 0, and Eq. 1 would then never contract.
@@ -128,6 +130,7 @@ class JodreyToryState {
   /// Verifies and returns the packing; releases the neighbour lists and grid first, so the run
   /// cannot go on afterwards.
   Packing finish();
+  JodreyToryCheckpoint checkpoint() const;
   double inner() const { return std::sqrt(minimum_.top_key()); }
   double nominal() const { return volume_factor_ * outer_ * outer_ * outer_; }
   double true_fraction() const {
@@ -383,7 +386,14 @@ class JodreyToryState {
   std::vector<double> wall_slack_;
   double wall_margin_ = 0.0;    ///< kept clear of rounding in the containers' distances
   double wall_rounding_ = 0.0;  ///< bound on the rounding of one displacement to whole units
+  /// Checks that `restore` came from a run of this container, these diameters and parameters;
+  /// throws std::invalid_argument naming the first difference.
+  void check_restore(const JodreyToryCheckpoint& restore,
+                     const std::vector<double>& given_diameters) const;
+
   std::vector<double> diameters_;
+  /// Engine index -> index of the diameter as given (the Morton renumbering), for checkpoints.
+  std::vector<std::uint32_t> order_;
   JodreyToryParameters parameters_;
   core::RandomEngine engine_;
 
@@ -435,12 +445,14 @@ class JodreyToryState {
   std::vector<double> class_drift_budget2_;
   double initial_nominal_ = 1.0;
   std::uint64_t iterations_ = 0;
+  bool released_ = false;  ///< finish() has run: the lists and grids are gone
 };
 
 JodreyToryState::JodreyToryState(const geometry::Container& container,
                                  std::vector<double> diameters,
                                  const JodreyToryParameters& parameters,
-                                 std::vector<Vec3> start_centres, double outer_radius_scale)
+                                 std::vector<Vec3> start_centres, double outer_radius_scale,
+                                 const JodreyToryCheckpoint* restore)
     : diameters_(std::move(diameters)),
       parameters_(parameters),
       engine_(core::make_random_engine(parameters.seed)),
@@ -530,10 +542,21 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     }
   }
 
+  if (restore != nullptr) check_restore(*restore, diameters_);
+
   // Start positions: uniform in the container, clear of the walls by the outer radius, then
-  // renumbered along a Morton curve so that spheres near in space are near in memory.
+  // renumbered along a Morton curve so that spheres near in space are near in memory. A restore
+  // takes the checkpoint's numbering and positions instead.
   std::vector<Vec3> centres = std::move(start_centres);
-  const bool renumber = centres.empty();
+  const bool renumber = centres.empty() && restore == nullptr;
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0u);
+  if (restore != nullptr) {
+    order_ = restore->order;
+    std::vector<double> restored_diameters(n);
+    for (std::size_t k = 0; k < n; ++k) restored_diameters[k] = diameters_[order_[k]];
+    diameters_.swap(restored_diameters);
+  }
   if (renumber) {
     centres.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -560,6 +583,7 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     }
     centres.swap(sorted_centres);
     diameters_.swap(sorted_diameters);
+    order_ = std::move(order);
   }
 
   spheres_.resize(n);
@@ -570,15 +594,22 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
       return static_cast<std::uint64_t>(std::clamp(t, 0.0, 0x1.fffffffffffffp63));
     };
     Sphere& sphere = spheres_[i];
-    sphere.x = units(0);
-    sphere.y = units(1);
-    sphere.z = units(2);
+    if (restore != nullptr) {
+      sphere.x = restore->positions[i][0];
+      sphere.y = restore->positions[i][1];
+      sphere.z = restore->positions[i][2];
+    } else {
+      sphere.x = units(0);
+      sphere.y = units(1);
+      sphere.z = units(2);
+    }
     sphere.f = diameters_[i] / d_max;
     sphere.key = INFINITE;
     sphere.nearest = NONE;
     sphere.stamp = 0;
     sphere.mark = 0;
-    if (has_walls_) apply_walls(sphere);  // given start centres may lie too near a wall
+    // Given start centres may lie too near a wall (a restored state is inside already).
+    if (has_walls_ && restore == nullptr) apply_walls(sphere);
     set_reference(sphere);
   }
   centres = {};  // the spheres hold the centres now; keep the peak memory down
@@ -612,6 +643,26 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     keys[i] = spheres_[i].key;
   }
   minimum_ = BlockMinimum(std::move(keys));
+  if (restore != nullptr) {
+    // The state between iterations; the lists, grids and keys above follow from the positions
+    // (the trajectory never depends on them), the wall slack starts at 0 (it checks sooner).
+    __extension__ using Wide = unsigned __int128;
+    engine_ = core::make_random_engine(parameters_.seed);
+    engine_.advance(static_cast<Wide>(restore->random_draws[1]) << 64 | restore->random_draws[0]);
+    iterations_ = restore->iterations;
+    outer_ = restore->outer_radius_scale;
+    tau_ = restore->tau;
+    contraction_exponent_ = restore->contraction_exponent;
+    contraction_step_ = restore->contraction_step;
+    decade_upper_ = restore->decade_upper;
+    decade_lower_ = restore->decade_lower;
+    if (target_ > 0.0) {
+      budget_end_ = restore->budget_end;
+      best_inner_ = restore->best_inner;
+      best_iteration_ = restore->best_iteration;
+      best_centres_ = restore->best_positions;
+    }
+  }
   changed_.reserve(256);
   to_rescan_.reserve(256);
   candidates_.resize(512);
@@ -810,7 +861,7 @@ void JodreyToryState::mark_rescan(std::uint32_t k) {
 }
 
 bool JodreyToryState::step() {
-  if (finished()) return false;
+  if (released_ || finished()) return false;
   next_stamp();
 
   // 1. The worst overlap (Eq. 2): the sphere on top of the heap and its nearest neighbour,
@@ -905,6 +956,101 @@ void JodreyToryState::track_target_phase() {
   }
 }
 
+void JodreyToryState::check_restore(const JodreyToryCheckpoint& restore,
+                                    const std::vector<double>& given_diameters) const {
+  auto differs = [](const std::string& what, const auto& then, const auto& now) {
+    return std::invalid_argument(fmt::format(
+        "checkpoint: {} was {} in the run that wrote it and is {} now; resume with the same "
+        "configuration",
+        what, then, now));
+  };
+  const JodreyToryParameters& p = restore.parameters;
+  // verlet_skin changes the speed, never the trajectory: it may differ.
+  if (p.seed != parameters_.seed) throw differs("jodrey_tory.seed", p.seed, parameters_.seed);
+  if (p.contraction_rate != parameters_.contraction_rate) {
+    throw differs("jodrey_tory.contraction_rate", p.contraction_rate, parameters_.contraction_rate);
+  }
+  if (p.move_exponent != parameters_.move_exponent) {
+    throw differs("jodrey_tory.move_exponent", p.move_exponent, parameters_.move_exponent);
+  }
+  if (p.target_packing_fraction != parameters_.target_packing_fraction) {
+    throw differs("jodrey_tory.target_packing_fraction", p.target_packing_fraction,
+                  parameters_.target_packing_fraction);
+  }
+  if (restore.container_shape != container_->shape()) {
+    throw differs("container.shape", restore.container_shape, container_->shape());
+  }
+  const core::Aabb bounds = container_->bounding_box();
+  const auto same_vec = [](const Vec3& a, const Vec3& b) {
+    return a.x == b.x && a.y == b.y && a.z == b.z;
+  };
+  if (!same_vec(restore.container_bounds.lower, bounds.lower) ||
+      !same_vec(restore.container_bounds.upper, bounds.upper) ||
+      restore.container_volume != container_->volume()) {
+    throw differs("the container's size", fmt::format("volume {:.17g}", restore.container_volume),
+                  fmt::format("volume {:.17g}", container_->volume()));
+  }
+  const std::size_t n = given_diameters.size();
+  if (restore.diameters.size() != n) throw differs("the number of spheres", restore.diameters.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (restore.diameters[i] != given_diameters[i]) {
+      throw differs(fmt::format("the diameter of sphere {}", i + 1), restore.diameters[i],
+                    given_diameters[i]);
+    }
+  }
+  if (restore.order.size() != n || restore.positions.size() != n ||
+      (!restore.best_positions.empty() && restore.best_positions.size() != n)) {
+    throw std::invalid_argument(fmt::format(
+        "checkpoint: {} spheres, but {} numbers, {} positions and {} best positions",
+        n, restore.order.size(), restore.positions.size(), restore.best_positions.size()));
+  }
+  std::vector<bool> seen(n, false);
+  for (const std::uint32_t k : restore.order) {
+    if (k >= n || seen[k]) {
+      throw std::invalid_argument(
+          fmt::format("checkpoint: the sphere numbering is not a permutation (index {})", k));
+    }
+    seen[k] = true;
+  }
+  if (!(restore.outer_radius_scale > 0.0) || !std::isfinite(restore.outer_radius_scale) ||
+      !(restore.tau > 0.0) || !(restore.tau <= 1.0) || restore.contraction_exponent < 0 ||
+      restore.contraction_exponent > 1000) {
+    throw std::invalid_argument(fmt::format(
+        "checkpoint: the contraction state is invalid (r_out {}, tau {}, j {})",
+        restore.outer_radius_scale, restore.tau, restore.contraction_exponent));
+  }
+}
+
+JodreyToryCheckpoint JodreyToryState::checkpoint() const {
+  if (released_) throw std::logic_error("JodreyTory::checkpoint: the run has been finished");
+  JodreyToryCheckpoint c;
+  c.parameters = parameters_;
+  c.container_shape = container_->shape();
+  c.container_bounds = container_->bounding_box();
+  c.container_volume = container_->volume();
+  const std::size_t n = spheres_.size();
+  c.diameters.resize(n);
+  for (std::size_t k = 0; k < n; ++k) c.diameters[order_[k]] = diameters_[k];
+  c.order = order_;
+  c.positions.resize(n);
+  for (std::size_t k = 0; k < n; ++k) c.positions[k] = {spheres_[k].x, spheres_[k].y, spheres_[k].z};
+  c.iterations = iterations_;
+  c.outer_radius_scale = outer_;
+  c.tau = tau_;
+  c.contraction_exponent = contraction_exponent_;
+  c.contraction_step = contraction_step_;
+  c.decade_upper = decade_upper_;
+  c.decade_lower = decade_lower_;
+  c.budget_end = budget_end_;
+  c.best_inner = best_inner_;
+  c.best_iteration = best_iteration_;
+  c.best_positions = best_centres_;
+  __extension__ using Wide = unsigned __int128;
+  const Wide draws = engine_ - core::make_random_engine(parameters_.seed);
+  c.random_draws = {static_cast<std::uint64_t>(draws), static_cast<std::uint64_t>(draws >> 64)};
+  return c;
+}
+
 void JodreyToryState::debug_self_check() const {
   // O(N^2) per check, so checked every max(1, N^2 / 2^20) iterations.
   const std::uint64_t n = spheres_.size();
@@ -935,8 +1081,10 @@ double JodreyToryState::brute_force_inner() const {
 }
 
 Packing JodreyToryState::finish() {
+  if (released_) throw std::logic_error("JodreyTory::finish: the run has been finished already");
+  const bool stopped = !finished();
   const bool target_reached = target_ > 0.0 && target_ <= inner() * (1.0 + STOP_TOLERANCE);
-  const bool not_reached = target_ > 0.0 && !target_reached;
+  const bool not_reached = target_ > 0.0 && !target_reached && !stopped;
   double search_scale = std::isfinite(inner()) ? inner() : outer_;
   if (not_reached && !best_centres_.empty() && best_inner_ > inner()) {
     for (std::size_t i = 0; i < spheres_.size(); ++i) {
@@ -949,6 +1097,7 @@ Packing JodreyToryState::finish() {
   best_centres_ = {};
   lists_ = VerletLists(0, 1);
   grids_ = {};
+  released_ = true;
   const std::size_t n = spheres_.size();
   const core::Aabb bounds = container_->bounding_box();
   const Vec3 edges = bounds.extent();
@@ -999,9 +1148,10 @@ Packing JodreyToryState::finish() {
   double sphere_volume = 0.0;
   for (double r : packing.radii) sphere_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   packing.packing_fraction = sphere_volume / packing.container_volume;
-  packing.status = target_reached ? PackingStatus::target_reached
-                   : not_reached  ? PackingStatus::not_reached
-                                  : PackingStatus::converged;
+  packing.status = stopped          ? PackingStatus::stopped
+                   : target_reached ? PackingStatus::target_reached
+                   : not_reached    ? PackingStatus::not_reached
+                                    : PackingStatus::converged;
   packing.target_packing_fraction = parameters_.target_packing_fraction;
   packing.iterations = iterations_;
   packing.initial_nominal_packing_fraction = initial_nominal_;
@@ -1027,6 +1177,12 @@ JodreyTory::JodreyTory(const geometry::Container& container, std::vector<double>
                                              std::move(start_centres), outer_radius_scale);
 }
 
+JodreyTory::JodreyTory(const geometry::Container& container, std::vector<double> diameters,
+                       const JodreyToryParameters& parameters,
+                       const JodreyToryCheckpoint& checkpoint)
+    : state_(std::make_unique<JodreyToryState>(container, std::move(diameters), parameters,
+                                               std::vector<Vec3>{}, 0.0, &checkpoint)) {}
+
 JodreyTory::~JodreyTory() = default;
 JodreyTory::JodreyTory(JodreyTory&&) noexcept = default;
 JodreyTory& JodreyTory::operator=(JodreyTory&&) noexcept = default;
@@ -1046,6 +1202,8 @@ Packing JodreyTory::run(core::ProgressObserver* observer) {
 }
 
 bool JodreyTory::step() { return state_->step(); }
+Packing JodreyTory::finish() { return state_->finish(); }
+JodreyToryCheckpoint JodreyTory::checkpoint() const { return state_->checkpoint(); }
 bool JodreyTory::finished() const { return state_->finished(); }
 std::size_t JodreyTory::size() const { return state_->size(); }
 std::uint64_t JodreyTory::iterations() const { return state_->iterations(); }

@@ -10,6 +10,8 @@ std::string to_string(PackingStatus status) {
       return "target reached";
     case PackingStatus::not_reached:
       return "not reached";
+    case PackingStatus::stopped:
+      return "stopped";
   }
   return "unknown";
 }

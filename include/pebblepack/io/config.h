@@ -12,6 +12,7 @@
 #include "pebblepack/analysis/analysis.h"
 #include "pebblepack/geometry/container.h"
 #include "pebblepack/packing/jodrey_tory_parameters.h"
+#include "pebblepack/packing/run_control.h"
 
 namespace pebblepack::io {
 
@@ -96,9 +97,15 @@ struct PackConfig {
   SizeDistributionConfig size_distribution;        ///< what the diameters were made from
   std::vector<double> diameters;                   ///< physical diameter of every sphere, in order
   packing::JodreyToryParameters jodrey_tory;       ///< algorithm parameters (validated)
+  /// jodrey_tory.max_iterations and max_seconds (0: none): a run that reaches one ends with
+  /// status "stopped", its packing and a checkpoint (docs/reliability.md).
+  packing::RunLimits limits;
   AnalysisConfig analysis;                         ///< the [analysis] section
   DemConfig dem;                                   ///< the [dem] section
   std::filesystem::path output_directory = "out";  ///< relative to the working directory
+  /// output.checkpoint_seconds: seconds between checkpoints of a running pack (0: none). The
+  /// first comes that long after the start, so short runs never write one.
+  double checkpoint_seconds = 300.0;
   /// output.formats: the formats `pack` writes beside summary.json, distinct, in the order of
   /// output_format_names(); "csv" is always among them.
   std::vector<std::string> output_formats = {"csv"};

@@ -8,6 +8,7 @@
 #include "pebblepack/core/progress.h"
 #include "pebblepack/core/vec3.h"
 #include "pebblepack/geometry/container.h"
+#include "pebblepack/packing/checkpoint.h"
 #include "pebblepack/packing/jodrey_tory_parameters.h"
 #include "pebblepack/packing/packing.h"
 
@@ -38,6 +39,12 @@ class JodreyTory {
   JodreyTory(const geometry::Container& container, std::vector<double> diameters,
              const JodreyToryParameters& parameters, std::vector<core::Vec3> start_centres,
              double outer_radius_scale = 0.0);
+  /// Restores a run from `checkpoint` (see checkpoint()): the same container, diameters and
+  /// parameters must be given as for the run that wrote it (parameters.seed included), else
+  /// std::invalid_argument names what differs. The restored run goes on exactly as the
+  /// uninterrupted one would (barring exact ties of Eq. 2 between distinct pairs).
+  JodreyTory(const geometry::Container& container, std::vector<double> diameters,
+             const JodreyToryParameters& parameters, const JodreyToryCheckpoint& checkpoint);
   ~JodreyTory();
   JodreyTory(JodreyTory&&) noexcept;
   JodreyTory& operator=(JodreyTory&&) noexcept;
@@ -50,6 +57,12 @@ class JodreyTory {
 
   /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
   bool step();
+  /// Ends the run here: verifies (no overlaps, every sphere inside) and returns the packing of
+  /// the current state at the radii r~_in f_I. Its status is that of the stopping rule if
+  /// finished(), else PackingStatus::stopped. The engine cannot step afterwards.
+  Packing finish();
+  /// The state between two iterations, from which the restoring constructor continues.
+  JodreyToryCheckpoint checkpoint() const;
   /// Whether the run is over: r~_out <= r~_in (1 + 1e-12) (step 6); in target mode r~_in >= r~*
   /// (1 - 1e-12) or the iteration budget spent.
   bool finished() const;

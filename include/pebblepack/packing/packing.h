@@ -14,9 +14,11 @@ enum class PackingStatus {
   target_reached,  ///< target mode: r~_in >= r~* was reached, so phi = phi* exactly
   not_reached,     ///< target mode: phi* was not reached within the iteration budget; the packing
                    ///< is the best (densest overlap-free state) found
+  stopped,         ///< ended early by a run limit (max_iterations, max_seconds): the packing is
+                   ///< the current state at its inner radii, overlap-free but not yet jammed
 };
 
-/// Name of a status as written to summary.json ("converged", "target reached", "not reached").
+/// Name of a status as written to summary.json ("converged", "target reached", "not reached", "stopped").
 std::string to_string(PackingStatus status);
 
 /// A finished packing in physical units, with the figures of the run that made it.
