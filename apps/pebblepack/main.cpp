@@ -348,6 +348,7 @@ int run_pack(const PackOptions& options) {
   }
   const fs::path checkpoint_path = config.output_directory / io::CHECKPOINT_FILE_NAME;
   const io::OutputDirectory directory = io::prepare_output_directory(config.output_directory);
+  io::remove_stale_temporaries(config.output_directory);  // of runs killed while writing
   packing::Packing result;
   packing::RunEnd end = packing::RunEnd::finished;
   try {

@@ -1,6 +1,7 @@
 #include "pebblepack/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -49,6 +50,32 @@ void remove_quietly(const fs::path& path) noexcept {
 }
 
 }  // namespace
+
+std::size_t remove_stale_temporaries(const fs::path& directory) noexcept {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
+    // ".NAME.PID.N.tmp", as create_temporary names them.
+    const std::string name = it->path().filename().string();
+    if (name.size() < 8 || name[0] != '.' || !name.ends_with(".tmp")) continue;
+    const std::string stem = name.substr(0, name.size() - 4);
+    const std::size_t counter_dot = stem.rfind('.');
+    if (counter_dot == std::string::npos || counter_dot == 0) continue;
+    const std::size_t pid_dot = stem.rfind('.', counter_dot - 1);
+    if (pid_dot == std::string::npos || pid_dot == 0) continue;
+    const std::string pid_text = stem.substr(pid_dot + 1, counter_dot - pid_dot - 1);
+    if (pid_text.empty() || pid_text.size() > 9 ||
+        pid_text.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const long pid = std::stol(pid_text);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code ignored;
+    if (fs::remove(it->path(), ignored)) ++removed;
+  }
+  return removed;
+}
 
 AtomicFileSet::~AtomicFileSet() {
   for (const Entry& entry : entries_) remove_quietly(entry.temporary);

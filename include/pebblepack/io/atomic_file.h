@@ -39,6 +39,10 @@ class AtomicFileSet {
 /// Writes one file atomically: temporary file in the same folder, then rename.
 void write_file_atomically(const std::filesystem::path& target, const AtomicFileSet::Writer& write);
 
+/// Removes from `directory` the temporaries (".NAME.PID.N.tmp") that processes no longer running
+/// left behind, e.g. when killed while writing; returns how many. Never throws.
+std::size_t remove_stale_temporaries(const std::filesystem::path& directory) noexcept;
+
 /// An output directory checked by prepare_output_directory.
 struct OutputDirectory {
   std::filesystem::path path;                  ///< the directory

@@ -1,0 +1,257 @@
+// `pebblepack pack` interrupted and resumed (docs/reliability.md): a run stopped by
+// max_iterations, by SIGTERM or SIGINT, or killed with SIGKILL at random moments again and again
+// finishes, once resumed, with the very packing.csv of the uninterrupted run; every checkpoint
+// left on disk is intact; signals give exit 128 + signal with only the checkpoint written;
+// resuming another configuration or a damaged checkpoint is one clear error.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pebblepack/core/random.h"
+#include "pebblepack/io/checkpoint_file.h"
+#include "sandbox.h"
+
+namespace {
+
+using namespace pebblepack::test;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+/// Periodic, long enough (about a second) for signals to land inside the run.
+const std::string PERIODIC = R"([container]
+shape = "periodic_box"
+
+[particles]
+count = 6000
+diameter = 1.0e-3
+
+[jodrey_tory]
+contraction_rate = 1e-3
+seed = 4
+
+[output]
+directory = "out"
+)";
+
+/// A walled container: walls, pushes and the wall slack go through the checkpoint too.
+const std::string CYLINDER = R"([container]
+shape = "cylinder"
+radius = 0.008
+height = 0.02
+
+[particles]
+count = 3000
+diameter = 1.0e-3
+
+[jodrey_tory]
+contraction_rate = 1e-3
+seed = 8
+
+[output]
+directory = "out"
+)";
+
+/// Starts the executable in `box`'s work folder with `args` (output discarded; stderr into
+/// `stderr_file`) and returns its process id.
+pid_t spawn(const Sandbox& box, const std::vector<std::string>& args, const fs::path& stderr_file) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(box.work().c_str()) != 0) ::_exit(120);
+    const int null = ::open("/dev/null", O_RDWR);
+    const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(err, 2);
+    std::vector<std::string> all = {PEBBLEPACK_CLI};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(PEBBLEPACK_CLI, argv.data());
+    ::_exit(121);
+  }
+  return pid;
+}
+
+/// Waits for `pid`; its exit code, or -signal if a signal ended it.
+int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+/// Waits (at most 60 s) until `file` exists.
+bool wait_until_exists(const fs::path& file) {
+  for (int i = 0; i < 6000; ++i) {
+    if (fs::exists(file)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+/// packing.csv of the uninterrupted run of `config`.
+std::string uninterrupted(const std::string& config) {
+  Sandbox box;
+  box.write("cfg.toml", config);
+  const RunResult r = box.run({"pack", "cfg.toml", "-q"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  return read_text(box.work() / "out" / "packing.csv");
+}
+
+/// Hidden temporaries (".NAME.PID.N.tmp") in `dir`.
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".") && name.ends_with(".tmp")) names.push_back(name);
+  }
+  return names;
+}
+
+TEST(CliCheckpoint, StoppedRunResumesToTheUninterruptedPacking) {
+  Sandbox box;
+  box.write("cfg.toml", PERIODIC);
+  const RunResult stopped =
+      box.run({"pack", "cfg.toml", "-q", "--set", "jodrey_tory.max_iterations=200000"});
+  ASSERT_EQ(stopped.code, 4) << stopped.err;
+  EXPECT_THAT(stopped.err, HasSubstr("stopped by a run limit after 200000 iterations"));
+  EXPECT_THAT(stopped.err, HasSubstr("--resume out"));
+  const fs::path out = box.work() / "out";
+  EXPECT_THAT(read_text(out / "summary.json"), HasSubstr("\"status\": \"stopped\""));
+  EXPECT_THAT(read_text(out / "summary.json"), HasSubstr("\"iterations\": 200000,"));
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
+  EXPECT_EQ(pebblepack::io::read_checkpoint_file(out / "checkpoint.bin").iterations, 200000u);
+
+  // The same limit stops again at once; lifting it finishes the run.
+  const RunResult again = box.run(
+      {"pack", "cfg.toml", "-q", "--set", "jodrey_tory.max_iterations=200000", "--resume", "out"});
+  EXPECT_EQ(again.code, 4) << again.err;
+  const RunResult resumed = box.run({"pack", "cfg.toml", "-q", "--resume", "out"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_THAT(read_text(out / "summary.json"), HasSubstr("\"status\": \"converged\""));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin")) << "a finished run removes its checkpoint";
+  EXPECT_EQ(read_text(out / "packing.csv"), uninterrupted(PERIODIC));
+}
+
+TEST(CliCheckpoint, SigtermAndSigintWriteACheckpointAndNothingElse) {
+  Sandbox box;
+  box.write("cfg.toml", PERIODIC);
+  const fs::path out = box.work() / "out";
+  const fs::path err = box.root() / "signal-stderr";
+  // Checkpoints every 20 ms: the first one shows the run loop is going.
+  const std::vector<std::string> fresh = {"pack", "cfg.toml", "--no-analysis", "--set",
+                                          "output.checkpoint_seconds=0.02"};
+  std::vector<std::string> resume = fresh;
+  resume.insert(resume.end(), {"--resume", "out"});
+
+  for (const auto& [signal, code, name] : std::vector<std::tuple<int, int, std::string>>{
+           {SIGTERM, 143, "SIGTERM"}, {SIGINT, 130, "SIGINT"}}) {
+    const bool first = signal == SIGTERM;
+    const pid_t pid = spawn(box, first ? fresh : resume, err);
+    if (!first) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(wait_until_exists(out / "checkpoint.bin"));
+    ::kill(pid, signal);
+    const int exit_code = wait_for(pid);
+    const std::string message = read_text(err);
+    if (exit_code == 0) {
+      GTEST_SKIP() << "the run finished before the " << name << " arrived";
+    }
+    EXPECT_EQ(exit_code, code) << message;
+    EXPECT_THAT(message, HasSubstr("interrupted by " + name));
+    EXPECT_THAT(message, HasSubstr("checkpoint written to out/checkpoint.bin"));
+    EXPECT_THAT(message, HasSubstr("continue with: pebblepack pack cfg.toml --set "
+                                   "'output.checkpoint_seconds=0.02' --resume out"));
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(out)) files.push_back(e.path().filename().string());
+    EXPECT_EQ(files, std::vector<std::string>{"checkpoint.bin"}) << "no partial outputs";
+  }
+  const RunResult finished = box.run(resume);
+  ASSERT_EQ(finished.code, 0) << finished.err;
+  EXPECT_EQ(read_text(out / "packing.csv"), uninterrupted(PERIODIC));
+}
+
+TEST(CliCheckpoint, KilledAtRandomMomentsResumesToTheUninterruptedPacking) {
+  const std::string expected = uninterrupted(CYLINDER);
+  Sandbox box;
+  box.write("cfg.toml", CYLINDER);
+  const fs::path out = box.work() / "out";
+  const fs::path err = box.root() / "kill-stderr";
+  const std::vector<std::string> fresh = {"pack", "cfg.toml", "-q", "--no-analysis", "--set",
+                                          "output.checkpoint_seconds=0.01"};
+  std::vector<std::string> resume = fresh;
+  resume.insert(resume.end(), {"--resume", "out"});
+  pebblepack::core::RandomEngine random = pebblepack::core::make_random_engine(2026);
+  int kills = 0;
+  std::uint64_t last_iterations = 0;
+  for (int round = 0; round < 12; ++round) {
+    const bool started = fs::exists(out / "checkpoint.bin");
+    const pid_t pid = spawn(box, started ? resume : fresh, err);
+    // 20-300 ms: during start-up, packing, checkpoint writes or the final output.
+    const auto delay = std::chrono::milliseconds(20 + pebblepack::core::uniform_index(random, 281));
+    std::this_thread::sleep_for(delay);
+    ::kill(pid, SIGKILL);
+    const int code = wait_for(pid);
+    if (code == 0) break;  // finished before the kill
+    ASSERT_EQ(code, -SIGKILL) << read_text(err);
+    ++kills;
+    // Whatever is on disk is intact: no checkpoint yet, or a whole one that goes forward.
+    if (fs::exists(out / "checkpoint.bin")) {
+      const auto checkpoint = pebblepack::io::read_checkpoint_file(out / "checkpoint.bin");
+      EXPECT_GE(checkpoint.iterations, last_iterations);
+      last_iterations = checkpoint.iterations;
+    }
+    EXPECT_FALSE(fs::exists(out / "packing.csv")) << "no output before the run has finished";
+  }
+  EXPECT_GT(kills, 3);
+  const RunResult finished =
+      box.run(fs::exists(out / "checkpoint.bin") ? resume : fresh);
+  ASSERT_EQ(finished.code, 0) << finished.err;
+  EXPECT_EQ(read_text(out / "packing.csv"), expected);
+  EXPECT_EQ(temporaries(out), std::vector<std::string>{}) << "killed writes left temporaries";
+}
+
+TEST(CliCheckpoint, ResumingAnotherConfigurationOrADamagedCheckpointIsRefused) {
+  Sandbox box;
+  box.write("cfg.toml", PERIODIC);
+  const RunResult stopped =
+      box.run({"pack", "cfg.toml", "-q", "--set", "jodrey_tory.max_iterations=1000"});
+  ASSERT_EQ(stopped.code, 4) << stopped.err;
+  const fs::path checkpoint = box.work() / "out" / "checkpoint.bin";
+  const std::string intact = read_text(checkpoint);
+
+  const RunResult seed =
+      box.run({"pack", "cfg.toml", "-q", "--set", "jodrey_tory.seed=5", "--resume", "out"});
+  EXPECT_EQ(seed.code, 2);
+  EXPECT_THAT(seed.err, StartsWith("error: --resume out: checkpoint: jodrey_tory.seed was 4 in "
+                                   "the run that wrote it and is 5 now"));
+  const RunResult count =
+      box.run({"pack", "cfg.toml", "-q", "--set", "particles.count=5000", "--resume", "out"});
+  EXPECT_EQ(count.code, 2);
+  EXPECT_THAT(count.err, HasSubstr("the number of spheres was 6000"));
+  EXPECT_EQ(read_text(checkpoint), intact) << "a refused resume leaves the checkpoint alone";
+
+  std::string damaged = intact;
+  damaged[damaged.size() / 2] ^= 0x10;
+  box.write("out/checkpoint.bin", damaged);
+  const RunResult corrupt = box.run({"pack", "cfg.toml", "-q", "--resume", "out"});
+  EXPECT_EQ(corrupt.code, 2);
+  EXPECT_THAT(corrupt.err, StartsWith("error: checkpoint 'out/checkpoint.bin': checksum mismatch"));
+  box.write("out/checkpoint.bin", intact.substr(0, 100));
+  const RunResult truncated = box.run({"pack", "cfg.toml", "-q", "--resume", "out"});
+  EXPECT_EQ(truncated.code, 2);
+  EXPECT_THAT(truncated.err, HasSubstr("truncated"));
+}
+
+}  // namespace
