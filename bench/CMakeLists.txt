@@ -8,3 +8,6 @@ target_compile_definitions(bench_containers PRIVATE PEBBLEPACK_SOURCE_DIR="${PRO
 add_executable(bench_analysis bench_analysis.cpp)
 target_link_libraries(bench_analysis PRIVATE pebblepack_analysis OpenMP::OpenMP_CXX
                       pebblepack_warnings)
+
+add_executable(bench_checkpoint bench_checkpoint.cpp)
+target_link_libraries(bench_checkpoint PRIVATE pebblepack pebblepack_io pebblepack_warnings)

@@ -36,6 +36,7 @@ std::uint64_t fnv1a(std::string_view bytes) {
 /// Appends little-endian fields to a byte string.
 class Encoder {
  public:
+  explicit Encoder(std::size_t capacity = 0) { bytes_.reserve(capacity); }
   void u32(std::uint32_t v) { put(v, 4); }
   void u64(std::uint64_t v) { put(v, 8); }
   void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
@@ -54,7 +55,13 @@ class Encoder {
 
  private:
   void put(std::uint64_t v, int size) {
-    for (int i = 0; i < size; ++i) bytes_.push_back(static_cast<char>((v >> (8 * i)) & 0xffu));
+    char b[8];
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(b, &v, 8);
+    } else {
+      for (int i = 0; i < 8; ++i) b[i] = static_cast<char>((v >> (8 * i)) & 0xffu);
+    }
+    bytes_.append(b, static_cast<std::size_t>(size));
   }
   std::string bytes_;
 };
@@ -99,8 +106,12 @@ class Decoder {
   std::uint64_t get(int size) {
     if (bytes_.size() - at_ < static_cast<std::size_t>(size)) fail("truncated payload");
     std::uint64_t v = 0;
-    for (int i = 0; i < size; ++i) {
-      v |= std::uint64_t{static_cast<unsigned char>(bytes_[at_ + i])} << (8 * i);
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(&v, bytes_.data() + at_, static_cast<std::size_t>(size));
+    } else {
+      for (int i = 0; i < size; ++i) {
+        v |= std::uint64_t{static_cast<unsigned char>(bytes_[at_ + i])} << (8 * i);
+      }
     }
     at_ += size;
     return v;
@@ -111,7 +122,7 @@ class Decoder {
 };
 
 std::string encode_payload(const packing::JodreyToryCheckpoint& c) {
-  Encoder e;
+  Encoder e(512 + c.diameters.size() * 12 + (c.positions.size() + c.best_positions.size()) * 24);
   e.text(PEBBLEPACK_VERSION);
   const packing::JodreyToryParameters& p = c.parameters;
   e.f64(p.contraction_rate);

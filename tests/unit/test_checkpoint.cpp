@@ -133,6 +133,17 @@ TEST(Checkpoint, TargetModeResumesWithItsBudgetAndBestState) {
   expect_resumes_identically(r, {expected.iterations / 3, expected.iterations - 2});
 }
 
+TEST(Checkpoint, UnreachableTargetResumesInsideItsBudgetPhase) {
+  // phi* beyond reach: r~_out stops at r~*, the budget is set and the best state kept; stops
+  // inside that phase must carry both over.
+  PackingCase r = sphere_target();
+  r.parameters.target_packing_fraction = 0.64;
+  JodreyTory whole = start(r);
+  const Packing expected = run_through(whole);
+  ASSERT_EQ(expected.status, PackingStatus::not_reached);
+  expect_resumes_identically(r, {expected.iterations / 2, expected.iterations * 9 / 10});
+}
+
 TEST(Checkpoint, CheckpointRecordsTheRunItCameFrom) {
   const PackingCase r = cylinder_binary();
   JodreyTory engine = start(r);
