@@ -14,6 +14,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PEBBLEPACK_BUILD_TESTS "Build the test suite" ON)
 option(PEBBLEPACK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(PEBBLEPACK_NATIVE "Optimise for this machine's processor (-march=native)" OFF)
+option(PEBBLEPACK_BUILD_FUZZERS "Build the libFuzzer harnesses of the readers (fuzz/, clang)" OFF)
+
+# Fuzzing (docs/reliability.md, preset fuzz): every library is instrumented for libFuzzer's
+# coverage and built with AddressSanitizer and UndefinedBehaviorSanitizer, every report fatal;
+# the harnesses in fuzz/ add libFuzzer's main.
+if(PEBBLEPACK_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PEBBLEPACK_BUILD_FUZZERS needs clang++ with libFuzzer "
+                        "(cmake --preset fuzz), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -162,4 +176,7 @@ if(PEBBLEPACK_BUILD_TESTS)
 endif()
 if(PEBBLEPACK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PEBBLEPACK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -35,16 +36,16 @@ constexpr std::uint64_t MAX_TRIANGLES = 0xffffffffu / 3;
 /// The reader's view of one file: its name for messages and its coordinates' scale.
 class StlParser {
  public:
-  StlParser(const std::filesystem::path& path, double scale) : path_(path), scale_(scale) {}
+  StlParser(std::string name, double scale) : name_(std::move(name)), scale_(scale) {}
 
   [[noreturn]] void fail(const std::string& defect) const {
-    throw std::invalid_argument(fmt::format("STL '{}': {}", path_.string(), defect));
+    throw std::invalid_argument(fmt::format("STL '{}': {}", name_, defect));
   }
 
-  std::string read_whole_file() const {
+  std::string read_whole_file(const std::filesystem::path& path) const {
     std::error_code ec;
-    if (std::filesystem::is_directory(path_, ec)) fail("cannot open (is a directory)");
-    std::ifstream in(path_, std::ios::binary);
+    if (std::filesystem::is_directory(path, ec)) fail("cannot open (is a directory)");
+    std::ifstream in(path, std::ios::binary);
     if (!in) fail(fmt::format("cannot open ({})", std::strerror(errno)));
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
@@ -52,6 +53,12 @@ class StlParser {
     in.seekg(0, std::ios::beg);
     std::string data(static_cast<std::size_t>(size), '\0');
     if (size > 0 && !in.read(data.data(), size)) fail("cannot read");
+    return data;
+  }
+
+  std::string read_whole_stream(std::istream& in) const {
+    std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) fail("read error");
     return data;
   }
 
@@ -240,18 +247,19 @@ class StlParser {
                        [](std::string_view w) { return detail::parse_double(w).has_value(); });
   }
 
-  std::filesystem::path path_;
+  std::string name_;
   double scale_;
 };
 
-}  // namespace
-
-TriangleMesh read_stl(const std::filesystem::path& path, double scale) {
-  const StlParser parser(path, scale);
+void check_scale(const StlParser& parser, double scale) {
   if (!(scale > 0.0) || !std::isfinite(scale)) {
     parser.fail(fmt::format("scale must be a finite number > 0 (got {})", scale));
   }
-  const std::vector<Vec3> corners = parser.read_corners(parser.read_whole_file());
+}
+
+/// The mesh of the STL bytes `data` as `parser` reads them.
+TriangleMesh mesh_of(const StlParser& parser, const std::string& data) {
+  const std::vector<Vec3> corners = parser.read_corners(data);
 
   // Merge corners with identical coordinates: sort corner numbers by coordinates, then number the
   // distinct points in the order of their first appearance in the file.
@@ -292,6 +300,20 @@ TriangleMesh read_stl(const std::filesystem::path& path, double scale) {
   } catch (const std::invalid_argument& e) {
     parser.fail(e.what());
   }
+}
+
+}  // namespace
+
+TriangleMesh read_stl(const std::filesystem::path& path, double scale) {
+  const StlParser parser(path.string(), scale);
+  check_scale(parser, scale);
+  return mesh_of(parser, parser.read_whole_file(path));
+}
+
+TriangleMesh read_stl(std::istream& in, const std::string& name, double scale) {
+  const StlParser parser(name, scale);
+  check_scale(parser, scale);
+  return mesh_of(parser, parser.read_whole_stream(in));
 }
 
 }  // namespace pebblepack::io

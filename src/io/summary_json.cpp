@@ -256,10 +256,15 @@ core::Vec3 read_summary_box_edges(const std::filesystem::path& path) {
   core::Vec3 edges;
   bool ok = at != std::string::npos;
   if (ok) {
-    std::istringstream numbers(text.substr(text.find('[', at) + 1));
-    char comma = 0;
-    numbers >> edges.x >> comma >> edges.y >> comma >> edges.z;
-    ok = static_cast<bool>(numbers);
+    // The key, a colon and the array's '[': the numbers are read from there and nowhere else.
+    std::istringstream numbers(text.substr(at + std::string_view("\"box_edges\"").size()));
+    char colon = 0;
+    char bracket = 0;
+    std::array<char, 3> after{};  // ',' after x and y, ']' after z
+    numbers >> colon >> bracket >> edges.x >> after[0] >> edges.y >> after[1] >> edges.z >>
+        after[2];
+    ok = numbers && colon == ':' && bracket == '[' && after[0] == ',' && after[1] == ',' &&
+         after[2] == ']';
     for (int a = 0; a < 3; ++a) ok = ok && std::isfinite(edges[a]) && edges[a] > 0.0;
   }
   if (!ok) {

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,6 +131,26 @@ TEST(StlReader, ScaleMultipliesEveryCoordinate) {
                            std::numeric_limits<double>::infinity()}) {
     const std::string message = error_of(file, bad);
     EXPECT_THAT(message, StartsWith("STL '" + file.string() + "': scale must be"));
+  }
+}
+
+TEST(StlReader, StreamGivesTheSameMeshAsTheFileAndNamesItsSource) {
+  const test::TempDir dir;
+  for (const std::string& bytes :
+       {ascii_stl(cube_triangles(2.0)), binary_stl(cube_triangles(2.0))}) {
+    const auto file = dir.write("cube.stl", bytes);
+    const auto from_file = read_stl(file, 0.5);
+    std::istringstream in(bytes, std::ios::binary);
+    const auto from_stream = read_stl(in, "in memory", 0.5);
+    EXPECT_EQ(from_stream.vertices(), from_file.vertices());
+    EXPECT_EQ(from_stream.faces(), from_file.faces());
+  }
+  std::istringstream truncated(binary_stl(cube_triangles(1.0)).substr(0, 200), std::ios::binary);
+  try {
+    (void)read_stl(truncated, "in memory");
+    ADD_FAILURE() << "a truncated binary STL was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), StartsWith("STL 'in memory': header says 12 triangles"));
   }
 }
 

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "pebblepack/core/vec3.h"
 #include "temp_dir.h"
 
 namespace pebblepack::io {
@@ -403,6 +404,38 @@ assert r['sieve_diameters'] == [1e-3, 2e-3, 3e-3]
 f = r['fraction_passing']
 assert f[0] == 0 and f[2] == 1 and abs(f[1] - 0.5) < 0.03, f
 )"));
+}
+
+TEST(SummaryBoxEdges, ReadsTheLastTopLevelArray) {
+  const test::TempDir dir;
+  const auto file = dir.write("summary.json",
+                              R"({"inputs": {"container": {"box_edges": [1, 2, 3]}},
+ "box_edges": [1.5, 2.5e-3, 3.5]})");
+  const core::Vec3 e = read_summary_box_edges(file);
+  EXPECT_EQ(e.x, 1.5);
+  EXPECT_EQ(e.y, 2.5e-3);
+  EXPECT_EQ(e.z, 3.5);
+}
+
+// Regression (found while writing the fuzz_text_readers harness, not by a fuzzer report): the
+// numbers were read from the first '[' anywhere after the key, or from the start of the file
+// when none followed, so a box_edges that is not an array took another member's numbers; any
+// separator was accepted and a fourth number ignored.
+TEST(SummaryBoxEdges, RefusesAnythingButAnArrayOfThreePositiveNumbers) {
+  const test::TempDir dir;
+  for (const char* text : {R"({"box_edges": null, "sizes": [1, 2, 3]})", R"(1, 2, 3 "box_edges")",
+                           R"({"box_edges": [1; 2; 3]})", R"({"box_edges": [1, 2]})",
+                           R"({"box_edges": [1, 2, 3, 4]})", R"({"box_edges": [1, -2, 3]})",
+                           R"({"status": "done"})"}) {
+    const auto file = dir.write("summary.json", text);
+    try {
+      (void)read_summary_box_edges(file);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("box_edges must be three numbers > 0")) << text;
+      EXPECT_THAT(e.what(), HasSubstr(file.string())) << text;
+    }
+  }
 }
 
 }  // namespace
