@@ -108,6 +108,7 @@ add_library(pebblepack_io
   src/io/diameters_file.cpp
   src/io/sieve_table.cpp
   src/io/atomic_file.cpp
+  src/io/sweep_table.cpp
   src/io/checkpoint_file.cpp
   src/io/stl_reader.cpp
   src/io/dem_config.cpp
@@ -124,9 +125,23 @@ target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlpl
                       PRIVATE pebblepack_warnings)
 
 add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
-               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp)
+               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp apps/pebblepack/sweep.cpp)
 set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
 target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
+# `pebblepack sweep` under mpirun (docs/sweep.md): Open MPI from Debian, optional. Without it the
+# sweep runs on local threads only.
+option(PEBBLEPACK_WITH_MPI "Let pebblepack sweep spread its runs over MPI ranks (if MPI is found)" ON)
+set(PEBBLEPACK_HAVE_MPI OFF)
+if(PEBBLEPACK_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(PEBBLEPACK_HAVE_MPI ON)
+    target_link_libraries(pebblepack_cli PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(pebblepack_cli PRIVATE PEBBLEPACK_WITH_MPI=1)
+  else()
+    message(STATUS "pebblepack: MPI not found (libopenmpi-dev): sweep runs on threads only")
+  endif()
+endif()
 # The figures package (python/pebblepack) is run from the source tree.
 target_compile_definitions(pebblepack_cli PRIVATE
                            PEBBLEPACK_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")

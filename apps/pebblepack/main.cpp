@@ -33,6 +33,7 @@
 #include "figures.h"
 #include "interrupt.h"
 #include "progress_bar.h"
+#include "sweep.h"
 
 namespace {
 
@@ -481,6 +482,8 @@ int main(int argc, char** argv) {
   CLI::App* analyze = add_analyze_command(app, analyze_options);
   ConvertOptions convert_options;
   CLI::App* convert = add_convert_command(app, convert_options);
+  cli::SweepOptions sweep_options;
+  CLI::App* sweep = cli::add_sweep_command(app, sweep_options);
 
   try {
     app.parse(argc, argv);
@@ -497,6 +500,10 @@ int main(int argc, char** argv) {
     }
     if (analyze->parsed()) return run_analyze(analyze_options);
     if (convert->parsed()) return run_convert(convert_options);
+    if (sweep->parsed()) {
+      cli::install_interrupt_handlers();
+      return cli::run_sweep(sweep_options);
+    }
     return EXIT_INTERNAL;
   } catch (const std::invalid_argument& e) {
     return report_error(EXIT_BAD_INPUT, e.what());

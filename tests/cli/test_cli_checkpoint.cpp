@@ -2,16 +2,19 @@
 // max_iterations, by SIGTERM or SIGINT, or killed with SIGKILL at random moments again and again
 // finishes, once resumed, with the very packing.csv of the uninterrupted run; every checkpoint
 // left on disk is intact; signals give exit 128 + signal with only the checkpoint written;
-// resuming another configuration or a damaged checkpoint is one clear error.
+// resuming another configuration or a damaged checkpoint is one clear error; an interrupted
+// sweep resumes its runs in flight from their checkpoints and gives the uninterrupted table.
 
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -220,6 +223,64 @@ TEST(CliCheckpoint, KilledAtRandomMomentsResumesToTheUninterruptedPacking) {
   ASSERT_EQ(finished.code, 0) << finished.err;
   EXPECT_EQ(read_text(out / "packing.csv"), expected);
   EXPECT_EQ(temporaries(out), std::vector<std::string>{}) << "killed writes left temporaries";
+}
+
+/// sweep.csv without its seconds column (the one column that differs between runs).
+std::string table_without_seconds(const fs::path& csv) {
+  std::istringstream in(read_text(csv));
+  std::string out;
+  std::string line;
+  std::size_t seconds_column = std::string::npos;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream split(line);
+    for (std::string f; std::getline(split, f, ',');) fields.push_back(f);
+    if (seconds_column == std::string::npos) {
+      seconds_column = static_cast<std::size_t>(
+          std::find(fields.begin(), fields.end(), "seconds") - fields.begin());
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (i != seconds_column) out += fields[i] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(CliCheckpoint, InterruptedSweepResumesItsRunsToTheSameTable) {
+  const std::vector<std::string> sweep = {"sweep", "cfg.toml", "--vary",
+                                          "jodrey_tory.contraction_rate=1e-3,2e-3", "--samples",
+                                          "2", "--threads", "2", "-o", "sw", "--set",
+                                          "output.checkpoint_seconds=0.02"};
+  Sandbox reference;
+  reference.write("cfg.toml", PERIODIC);
+  ASSERT_EQ(reference.run(sweep).code, 0);
+
+  Sandbox box;
+  box.write("cfg.toml", PERIODIC);
+  const fs::path err = box.root() / "sweep-stderr";
+  const pid_t pid = spawn(box, sweep, err);
+  // The first run checkpoints show the runs are going.
+  const fs::path checkpoints = box.work() / "sw" / "checkpoints";
+  bool started = false;
+  for (int i = 0; i < 6000 && !started; ++i) {
+    started = fs::exists(checkpoints) && !fs::is_empty(checkpoints);
+    if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(started);
+  ::kill(pid, SIGTERM);
+  const int code = wait_for(pid);
+  if (code == 0) GTEST_SKIP() << "the sweep finished before the SIGTERM arrived";
+  EXPECT_EQ(code, 143) << read_text(err);
+  EXPECT_THAT(read_text(err), HasSubstr("sweep interrupted by SIGTERM"));
+  EXPECT_THAT(read_text(box.work() / "sw" / "sweep.csv"), HasSubstr(",interrupted,"));
+  EXPECT_FALSE(fs::is_empty(checkpoints)) << "the runs in flight left their checkpoints";
+
+  const RunResult resumed = box.run(sweep);
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(checkpoints)) << "a finished sweep leaves no checkpoint";
+  EXPECT_EQ(table_without_seconds(box.work() / "sw" / "sweep.csv"),
+            table_without_seconds(reference.work() / "sw" / "sweep.csv"));
 }
 
 TEST(CliCheckpoint, ResumingAnotherConfigurationOrADamagedCheckpointIsRefused) {
