@@ -52,7 +52,8 @@ std::vector<double> read_diameters(std::istream& in, const std::string& name) {
         }
         if (!column) {
           fail(number,
-               fmt::format("header has no 'diameter' or 'r' column (columns: {})", detail::join(fields)));
+               fmt::format("header has no 'diameter' or 'r' column (columns: {})",
+                           detail::excerpt(detail::join(fields))));
         }
         continue;
       }
@@ -67,7 +68,7 @@ std::vector<double> read_diameters(std::istream& in, const std::string& name) {
       text = fields[column->index];
     }
     const auto value = detail::parse_double(text);
-    if (!value) fail(number, fmt::format("not a number ('{}')", text));
+    if (!value) fail(number, fmt::format("not a number ('{}')", detail::excerpt(text)));
     const double diameter = column && column->radius ? 2.0 * *value : *value;
     if (!(diameter > 0.0) || !std::isfinite(diameter)) {
       fail(number, fmt::format("{} must be a finite number > 0 (got {})",

@@ -55,7 +55,7 @@ PackingCsv read_packing_csv(std::istream& in, const std::string& name) {
   };
   const auto require = [&](std::string_view column) {
     const auto index = find(column);
-    if (!index) fail(1, fmt::format("no '{}' column in the header '{}'", column, header_line));
+    if (!index) fail(1, fmt::format("no '{}' column in the header '{}'", column, detail::excerpt(header_line)));
     return *index;
   };
   const std::size_t x = require("x");
@@ -64,7 +64,7 @@ PackingCsv read_packing_csv(std::istream& in, const std::string& name) {
   const std::optional<std::size_t> r = find("r");
   const std::optional<std::size_t> diameter = find("diameter");
   if (!r && !diameter) {
-    fail(1, fmt::format("no 'r' (or 'diameter') column in the header '{}'", header_line));
+    fail(1, fmt::format("no 'r' (or 'diameter') column in the header '{}'", detail::excerpt(header_line)));
   }
   const std::optional<std::size_t> id = find("id");
   const std::size_t field_count = header.size();
@@ -80,14 +80,14 @@ PackingCsv read_packing_csv(std::istream& in, const std::string& name) {
       const auto value = detail::parse_double(fields[column]);
       if (!value) {
         fail(number,
-             fmt::format("column '{}': not a number ('{}')", header[column], fields[column]));
+             fmt::format("column '{}': not a number ('{}')", detail::excerpt(header[column]), detail::excerpt(fields[column])));
       }
       return *value;
     };
     std::int64_t sphere_id = static_cast<std::int64_t>(result.ids.size()) + 1;
     if (id) {
       const auto value = detail::parse_integer(fields[*id]);
-      if (!value) fail(number, fmt::format("column 'id': not an integer ('{}')", fields[*id]));
+      if (!value) fail(number, fmt::format("column 'id': not an integer ('{}')", detail::excerpt(fields[*id])));
       sphere_id = *value;
     }
     result.ids.push_back(sphere_id);

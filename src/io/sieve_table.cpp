@@ -49,7 +49,7 @@ SieveTable read_sieve_table(std::istream& in, const std::string& name) {
       if (!diameter_column || !fraction_column) {
         fail(number, fmt::format("header must name a 'diameter' column and a 'fraction_passing' "
                                  "(or 'percent_passing') column (columns: {})",
-                                 detail::join(fields)));
+                                 detail::excerpt(detail::join(fields))));
       }
       continue;
     }
@@ -60,9 +60,9 @@ SieveTable read_sieve_table(std::istream& in, const std::string& name) {
     const std::string_view d_text = fields[*diameter_column];
     const std::string_view f_text = fields[*fraction_column];
     const auto d = detail::parse_double(d_text);
-    if (!d) fail(number, fmt::format("diameter is not a number ('{}')", d_text));
+    if (!d) fail(number, fmt::format("diameter is not a number ('{}')", detail::excerpt(d_text)));
     const auto f = detail::parse_double(f_text);
-    if (!f) fail(number, fmt::format("{} is not a number ('{}')", fraction_name, f_text));
+    if (!f) fail(number, fmt::format("{} is not a number ('{}')", fraction_name, detail::excerpt(f_text)));
     if (!(*d > 0.0) || !std::isfinite(*d)) {
       fail(number, fmt::format("diameter must be a finite number > 0 (got {})", d_text));
     }

@@ -33,6 +33,23 @@ inline std::ifstream open_input(const std::filesystem::path& path, const char* w
   return in;
 }
 
+/// `text` as an error message may quote it: at most `limit` characters (then "... (N
+/// characters)"), bytes that are not printable ASCII shown as \xNN, so that a message about a
+/// damaged file stays one short line.
+inline std::string excerpt(std::string_view text, std::size_t limit = 60) {
+  std::string shown;
+  for (std::size_t i = 0; i < text.size() && i < limit; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      shown.push_back(static_cast<char>(c));
+    } else {
+      shown += fmt::format("\\x{:02x}", c);
+    }
+  }
+  if (text.size() > limit) shown += fmt::format("... ({} characters)", text.size());
+  return shown;
+}
+
 /// `text` without leading and trailing blanks (spaces, tabs, CR).
 inline std::string_view trim(std::string_view text) {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };

@@ -60,13 +60,13 @@ PackingCsv read_xyzr_text(std::istream& in, const std::string& name) {
     if (text.empty()) continue;
     const std::vector<std::string_view> fields = split_blanks(text);
     if (fields.size() != 4) {
-      fail(fmt::format("expected 4 numbers x y z r (got {} fields: '{}')", fields.size(), text));
+      fail(fmt::format("expected 4 numbers x y z r (got {} fields: '{}')", fields.size(), detail::excerpt(text)));
     }
     double v[4];
     for (std::size_t k = 0; k < 4; ++k) {
       const auto x = detail::parse_double(fields[k]);
       if (!x || !std::isfinite(*x)) {
-        fail(fmt::format("'{}' is not a finite number", fields[k]));
+        fail(fmt::format("'{}' is not a finite number", detail::excerpt(fields[k])));
       }
       v[k] = *x;
     }
