@@ -32,6 +32,7 @@
 #include "pebblepack/io/summary_json.h"
 #include "pebblepack/io/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
+#include "pebblepack/packing/run_control.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -156,9 +157,6 @@ class PythonProgress final : public core::ProgressObserver {
   py::object callback_;
 };
 
-/// Iterations between two progress reports (and Ctrl-C checks); the CLI reports every 2^14.
-constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
-
 PyPacking run_pack(ConfigSource source, py::object progress) {
   io::PackConfig config = source.read();
   PythonProgress observer(std::move(progress));
@@ -168,18 +166,13 @@ PyPacking run_pack(ConfigSource source, py::object progress) {
     py::gil_scoped_release release;
     packing::JodreyTory engine(*config.container.container, config.diameters, config.jodrey_tory);
     const auto start = std::chrono::steady_clock::now();
-    // The same iterations as JodreyTory::run, stepped here so that Ctrl-C can stop them.
-    std::uint64_t next_report = engine.iterations() + REPORT_INTERVAL;
-    while (engine.step()) {
-      if (engine.iterations() >= next_report) {
-        observer.report({engine.iterations(), engine.nominal_packing_fraction(),
-                         engine.true_packing_fraction()});
-        next_report += REPORT_INTERVAL;
-      }
-    }
-    observer.report({engine.iterations(), engine.nominal_packing_fraction(),
-                     engine.true_packing_fraction()});
-    result = engine.run();  // finished: verifies and returns the packing
+    // The CLI's run loop: progress reports (which check for Ctrl-C and raise it as
+    // KeyboardInterrupt) and the run limits of the config (status "stopped"); no checkpoints.
+    packing::RunControl control;
+    control.limits = config.limits;
+    control.observer = &observer;
+    packing::advance(engine, control);
+    result = engine.finish();  // verifies and returns the packing
     wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   PyPacking out;

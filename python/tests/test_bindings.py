@@ -295,3 +295,22 @@ def test_distribution_diameters_are_those_pack_uses():
     with pytest.raises(ValueError, match="volume_fractions"):
         pebblepack.Discrete(diameters=[2e-3, 1e-3], volume_fractions=[0.5, 0.6],
                             count=10).diameters()
+
+
+def test_run_limits_stop_the_run_with_an_overlap_free_packing():
+    config = json.loads(json.dumps(PERIODIC))
+    config["jodrey_tory"]["max_iterations"] = 700
+    stopped = pebblepack.pack(config)
+    assert stopped.summary["status"] == "stopped"
+    assert stopped.summary["iterations"] == 700
+    # Stopped early: overlap-free at the inner radii, by brute force (minimum image).
+    edges = np.array(stopped.summary["box_edges"])
+    d = stopped.positions[:, None, :] - stopped.positions[None, :, :]
+    d -= edges * np.round(d / edges)
+    distance = np.sqrt((d ** 2).sum(axis=2))
+    contact = stopped.radii[:, None] + stopped.radii[None, :]
+    np.fill_diagonal(distance, np.inf)
+    assert (distance >= contact * (1 - 1e-12)).all()
+    finished = pebblepack.pack(PERIODIC)
+    assert finished.summary["status"] == "converged"
+    assert finished.summary["iterations"] > 700

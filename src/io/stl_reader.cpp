@@ -141,11 +141,8 @@ class StlParser {
     const bool has_nul = data.find('\0') != std::string::npos;
 
     const auto syntax_error = [&](std::string_view expected, std::string_view line) {
-      std::string shown(line.substr(0, 60));
-      for (char& c : shown) {
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-      }
-      fail(fmt::format("line {}: expected {}, got '{}'{}", line_number, expected, shown,
+      fail(fmt::format("line {}: expected {}, got '{}'{}", line_number, expected,
+                       detail::excerpt(line),
                        has_nul ? " (the file holds binary data: a truncated binary STL?)" : ""));
     };
 
@@ -192,7 +189,8 @@ class StlParser {
           const double y = *detail::parse_double(words[2]);
           const double z = *detail::parse_double(words[3]);
           if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-            fail(fmt::format("line {}: non-finite coordinate in '{}'", line_number, line));
+            fail(fmt::format("line {}: non-finite coordinate in '{}'", line_number,
+                             detail::excerpt(line)));
           }
           facet[static_cast<std::size_t>(vertices_in_facet)] =
               scaled_point(x, y, z, corners.size() / 3);

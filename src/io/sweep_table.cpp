@@ -122,7 +122,8 @@ SweepTable read_sweep_csv(std::istream& in, const std::string& name) {
   if (!header || header->size() < fixed.size() ||
       !std::equal(fixed.begin(), fixed.end(), header->end() - fixed.size())) {
     throw fail(1,
-               fmt::format("the header must end with {} (got '{}')", fmt::join(fixed, ","), line));
+               fmt::format("the header must end with {} (got '{}')", fmt::join(fixed, ","),
+                           detail::excerpt(line)));
   }
   table.keys.assign(header->begin(), header->end() - fixed.size());
   const std::size_t columns = header->size();
@@ -140,7 +141,7 @@ SweepTable read_sweep_csv(std::istream& in, const std::string& name) {
       const auto value = detail::parse_integer(detail::trim((*fields)[i]));
       if (!value || *value < 0) {
         throw fail(number, fmt::format("{} must be an integer >= 0 (got '{}')", (*header)[i],
-                                       (*fields)[i]));
+                                       detail::excerpt((*fields)[i])));
       }
       return static_cast<std::uint64_t>(*value);
     };
@@ -150,7 +151,8 @@ SweepTable read_sweep_csv(std::istream& in, const std::string& name) {
       const auto value = detail::parse_double(text);
       if (!value) {
         throw fail(number,
-                   fmt::format("{} must be a number (got '{}')", (*header)[i], (*fields)[i]));
+                   fmt::format("{} must be a number (got '{}')", (*header)[i],
+                               detail::excerpt((*fields)[i])));
       }
       return *value;
     };
