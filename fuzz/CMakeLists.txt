@@ -2,7 +2,7 @@
 # are instrumented by the top-level PEBBLEPACK_BUILD_FUZZERS block; here each harness links
 # libFuzzer's main. `cmake --build build-fuzz --target pebblepack_fuzzers` builds them all.
 
-set(PEBBLEPACK_FUZZERS fuzz_config fuzz_stl fuzz_packing_csv fuzz_text_readers)
+set(PEBBLEPACK_FUZZERS fuzz_config fuzz_stl fuzz_packing_csv fuzz_text_readers fuzz_checkpoint)
 foreach(name IN LISTS PEBBLEPACK_FUZZERS)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pebblepack_io pebblepack_warnings)

@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-60}"
 jobs="${FUZZ_JOBS:-2}"               # harnesses run at a time
 build_jobs="${FUZZ_BUILD_JOBS:-2}"
-harnesses=(fuzz_config fuzz_stl fuzz_packing_csv fuzz_text_readers)
+harnesses=(fuzz_config fuzz_stl fuzz_packing_csv fuzz_text_readers fuzz_checkpoint)
 
 cmake --preset fuzz
 cmake --build build-fuzz -j"${build_jobs}" --target pebblepack_fuzzers
