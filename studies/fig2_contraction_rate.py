@@ -17,8 +17,9 @@ import csv
 import json
 import pathlib
 import shutil
-import subprocess
 import sys
+
+from sweep_study import pyplot, run_sweep, write_summary_csv
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "examples" / "fig2_periodic_mono.toml"
@@ -40,14 +41,8 @@ def main():
     parser.add_argument("--deltas", default=DELTAS)
     args = parser.parse_args()
 
-    command = [str(args.pebblepack), "sweep", str(CONFIG), "--vary", f"{KEY}={args.deltas}",
-               "--samples", str(args.samples), "-o", str(args.work)]
-    if args.threads:
-        command += ["--threads", str(args.threads)]
-    print("$", " ".join(command), file=sys.stderr)
-    result = subprocess.run(command)
-    if result.returncode not in (0, 5):  # 5: some runs failed, the table says which
-        sys.exit(result.returncode)
+    run_sweep(args.pebblepack, CONFIG, [(KEY, args.deltas.split(","))], args.samples, args.work,
+              args.threads)
 
     args.out.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(args.work / "sweep.csv", args.out / "fig2.csv")
@@ -59,11 +54,7 @@ def main():
                        "phi_std": p.get("phi_std", float("nan")),
                        "phi_sem": p.get("phi_sem", float("nan"))})
     points.sort(key=lambda p: p["delta"])
-    with open(args.out / "fig2_summary.csv", "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(points[0]))
-        writer.writeheader()
-        for p in points:
-            writer.writerow({k: (f"{v:.5f}" if k.startswith("phi") else v) for k, v in p.items()})
+    write_summary_csv(args.out / "fig2_summary.csv", points)
     with open(args.work / "sweep.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     for p in points:
@@ -74,12 +65,8 @@ def main():
               f" (sd {p['phi_std']:.4f}, {p['samples']} samples)"
               f"  {iterations / 1e6:6.2f} M iterations  {seconds:6.1f} s per run")
 
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib not installed (Debian: python3-matplotlib): no plot", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.axhspan(*JODREY_TORY_SLOW, color="tab:orange", alpha=0.15,

@@ -786,7 +786,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Example{"periodic_binary", "converged"},
                       Example{"periodic_from_file", "converged"},
                       Example{"binary_ratio3", "converged"},
-                      Example{"li4sio4_sieve", "converged"}),
+                      Example{"li4sio4_sieve", "converged"},
+                      Example{"fig2_periodic_mono", "converged"},
+                      Example{"fig3_periodic_binary", "converged"}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace
