@@ -104,6 +104,19 @@ bool wait_until_exists(const fs::path& file) {
   return false;
 }
 
+/// Waits (at most 60 s) until `file` holds a checkpoint of more than `iterations` iterations.
+bool wait_for_checkpoint_beyond(const fs::path& file, std::uint64_t iterations) {
+  for (int i = 0; i < 6000; ++i) {
+    try {
+      if (pebblepack::io::read_checkpoint_file(file).iterations > iterations) return true;
+    } catch (const std::invalid_argument&) {
+      // Not there yet.
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 /// packing.csv of the uninterrupted run of `config`.
 std::string uninterrupted(const std::string& config) {
   Sandbox box;
@@ -162,9 +175,13 @@ TEST(CliCheckpoint, SigtermAndSigintWriteACheckpointAndNothingElse) {
   for (const auto& [signal, code, name] : std::vector<std::tuple<int, int, std::string>>{
            {SIGTERM, 143, "SIGTERM"}, {SIGINT, 130, "SIGINT"}}) {
     const bool first = signal == SIGTERM;
+    const std::uint64_t before =
+        first ? 0 : pebblepack::io::read_checkpoint_file(out / "checkpoint.bin").iterations;
     const pid_t pid = spawn(box, first ? fresh : resume, err);
-    if (!first) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // The signal goes in once this process has written a checkpoint of its own: its run loop
+    // (and so its signal handler) is going.
     ASSERT_TRUE(wait_until_exists(out / "checkpoint.bin"));
+    ASSERT_TRUE(wait_for_checkpoint_beyond(out / "checkpoint.bin", before));
     ::kill(pid, signal);
     const int exit_code = wait_for(pid);
     const std::string message = read_text(err);
