@@ -7,7 +7,8 @@
 // about 10^6 spheres before the largest fit a periodic box (its edge must exceed twice their
 // contact range), while walls allow any N.
 //
-// For each case: iterations, ns per iteration, wall time, peak memory per sphere, final phi.
+// For each case: iterations, ns per iteration, wall time, peak memory per sphere, final phi and
+// a hash of the final centres (FNV-1a of their bytes: equal hashes, same trajectory).
 // With --repeat K each case runs K times and the line gives the median wall time (this machine's
 // timings vary by some 20 % from run to run).
 // Peak memory is the growth of the process's peak resident set over its value before the case,
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -39,6 +41,20 @@ struct Case {
   std::vector<double> diameters;
   double delta;
 };
+
+/// FNV-1a over the bytes of the centres.
+std::uint64_t centre_hash(const std::vector<pebblepack::core::Vec3>& centres) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& c : centres) {
+    for (int a = 0; a < 3; ++a) {
+      unsigned char bytes[sizeof(double)];
+      const double v = c[a];
+      std::memcpy(bytes, &v, sizeof v);
+      for (const unsigned char byte : bytes) h = (h ^ byte) * 1099511628211ull;
+    }
+  }
+  return h;
+}
 
 void run_case(const Case& c, std::uint64_t seed, double skin, int repeat, bool walled) {
   using namespace pebblepack;
@@ -71,11 +87,12 @@ void run_case(const Case& c, std::uint64_t seed, double skin, int repeat, bool w
   const double n = static_cast<double>(c.diameters.size());
   std::printf(
       "%-28s N=%-8zu delta=%-7.0e iterations=%-11llu ns/iter=%-7.1f wall=%-8.2fs "
-      "peak_bytes/sphere=%-6.0f phi=%.4f\n",
+      "peak_bytes/sphere=%-6.0f phi=%.4f hash=%016llx\n",
       c.label.c_str(), c.diameters.size(), c.delta,
       static_cast<unsigned long long>(result.iterations),
       seconds * 1e9 / static_cast<double>(result.iterations), seconds,
-      static_cast<double>(rss_after - rss_before) * 1024.0 / n, result.packing_fraction);
+      static_cast<double>(rss_after - rss_before) * 1024.0 / n, result.packing_fraction,
+      static_cast<unsigned long long>(centre_hash(result.centres)));
   std::fflush(stdout);
 }
 

@@ -50,6 +50,16 @@ TEST(DebugSelfCheck, WalledContainersAndTargetModePassTheSelfCheck) {
   EXPECT_GT(in_slab.run().iterations, 0u);
 }
 
+TEST(DebugSelfCheck, WideSizeRatioRunsPassTheSelfCheck) {
+  // Size ratio 10 in a walled cube: the large spheres keep long lists across the size-class
+  // grids; the tracked minimum is checked against brute force as the run goes.
+  JodreyToryParameters parameters;
+  parameters.contraction_rate = 2e-2;
+  const pebblepack::geometry::Box cube({1.0, 1.0, 1.0});
+  JodreyTory wide(cube, pebblepack::psd::binary_diameters(500, 1.0, 0.1, 0.9), parameters);
+  EXPECT_GT(wide.run().iterations, 0u);
+}
+
 TEST(DebugSelfCheck, AssertionsAreLive) {
   // Proves the check can fire: assert is compiled in here.
   EXPECT_DEATH(assert(false && "assertions are live"), "assertions are live");
