@@ -125,7 +125,8 @@ target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlpl
                       PRIVATE pebblepack_warnings)
 
 add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
-               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp apps/pebblepack/sweep.cpp)
+               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp apps/pebblepack/sweep.cpp
+               apps/pebblepack/checkpointed_run.cpp)
 set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
 target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
 # `pebblepack sweep` under mpirun (docs/sweep.md): Open MPI from Debian, optional. Without it the

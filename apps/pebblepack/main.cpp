@@ -30,6 +30,7 @@
 #include "pebblepack/io/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/run_control.h"
+#include "checkpointed_run.h"
 #include "figures.h"
 #include "interrupt.h"
 #include "progress_bar.h"
@@ -361,21 +362,11 @@ int run_pack(const PackOptions& options) {
     }
     packing::JodreyTory engine = make_engine(config, options, checkpoint_path);
     cli::ProgressBar progress(cli::ProgressBar::wanted(options.quiet));
-    const auto write_checkpoint = [&](const packing::JodreyTory& e) {
-      io::write_checkpoint_file(checkpoint_path, e.checkpoint());
-    };
-    packing::RunControl control;
-    control.limits = config.limits;
-    control.checkpoint_seconds = config.checkpoint_seconds;
-    control.checkpoint = write_checkpoint;
-    control.interrupt = &cli::interrupt_flag();
-    control.observer = &progress;
     const auto start = std::chrono::steady_clock::now();
-    end = packing::advance(engine, control);
+    end = cli::run_with_checkpoints(engine, config, checkpoint_path, &progress);
     const double wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
-    if (end != packing::RunEnd::finished) write_checkpoint(engine);
     if (end == packing::RunEnd::interrupted) {
       const int signal = cli::interrupt_flag().load();
       fmt::print(stderr,

@@ -37,6 +37,7 @@
 #include "pebblepack/io/sweep_table.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/run_control.h"
+#include "checkpointed_run.h"
 #include "interrupt.h"
 
 namespace pebblepack::cli {
@@ -312,17 +313,7 @@ RunRecord run_one(const io::PackConfig& config, const fs::path& checkpoint) {
   const auto start = std::chrono::steady_clock::now();
   try {
     packing::JodreyTory engine = start_engine(config, checkpoint);
-    const auto write_checkpoint = [&](const packing::JodreyTory& e) {
-      fs::create_directories(checkpoint.parent_path());
-      io::write_checkpoint_file(checkpoint, e.checkpoint());
-    };
-    packing::RunControl control;
-    control.limits = config.limits;
-    control.checkpoint_seconds = config.checkpoint_seconds;
-    control.checkpoint = write_checkpoint;
-    control.interrupt = &interrupt_flag();
-    const packing::RunEnd end = packing::advance(engine, control);
-    if (end != packing::RunEnd::finished) write_checkpoint(engine);
+    const packing::RunEnd end = run_with_checkpoints(engine, config, checkpoint, nullptr);
     if (end == packing::RunEnd::interrupted) {
       record.status = "interrupted";
       record.message = fmt::format("after {} iterations; checkpoint {}", engine.iterations(),

@@ -21,6 +21,7 @@
 #include "pebblepack/grid/verlet_lists.h"
 #include "pebblepack/packing/block_minimum.h"
 #include "pebblepack/packing/overlap_check.h"
+#include "pebblepack/packing/run_control.h"
 #include "pebblepack/psd/size_distribution.h"
 #include "reference_grid.h"
 
@@ -36,8 +37,6 @@ constexpr std::uint32_t NONE = 0xffffffffu;
 /// Relative tolerance of the stopping rule r~_out <= r~_in (far above rounding, far below any
 /// physical scale).
 constexpr double STOP_TOLERANCE = 1e-12;
-/// Iterations between progress reports.
-constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 /// 2^64 and 2^-64: a periodic edge is 2^64 position units.
 constexpr double TWO_64 = 18446744073709551616.0;
 constexpr double INVERSE_TWO_64 = 1.0 / TWO_64;
@@ -1188,20 +1187,19 @@ JodreyTory::JodreyTory(JodreyTory&&) noexcept = default;
 JodreyTory& JodreyTory::operator=(JodreyTory&&) noexcept = default;
 
 Packing JodreyTory::run(core::ProgressObserver* observer) {
-  std::uint64_t next_report = state_->iterations() + REPORT_INTERVAL;
-  while (state_->step()) {
-    if (observer != nullptr && state_->iterations() >= next_report) {
-      observer->report({state_->iterations(), state_->nominal(), state_->true_fraction()});
-      next_report += REPORT_INTERVAL;
-    }
-  }
-  if (observer != nullptr) {
-    observer->report({state_->iterations(), state_->nominal(), state_->true_fraction()});
-  }
+  RunControl control;  // no limits, no checkpoints: until finished
+  control.observer = observer;
+  advance(*this, control);
   return state_->finish();
 }
 
 bool JodreyTory::step() { return state_->step(); }
+bool JodreyTory::step(std::uint64_t count) {
+  for (std::uint64_t k = 0; k < count; ++k) {
+    if (!state_->step()) return false;
+  }
+  return !state_->finished();
+}
 Packing JodreyTory::finish() { return state_->finish(); }
 JodreyToryCheckpoint JodreyTory::checkpoint() const { return state_->checkpoint(); }
 bool JodreyTory::finished() const { return state_->finished(); }

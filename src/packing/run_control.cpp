@@ -12,7 +12,7 @@ namespace pebblepack::packing {
 
 namespace {
 
-/// Iterations between progress reports (as JodreyTory::run).
+/// Iterations between progress reports.
 constexpr std::uint64_t REPORT_INTERVAL = std::uint64_t{1} << 14;
 
 core::Progress progress_of(const JodreyTory& engine) {
@@ -63,10 +63,7 @@ RunEnd advance(JodreyTory& engine, const RunControl& control) {
       }
     }
     // A chunk of iterations, ending at the next poll or the iteration limit.
-    const std::uint64_t chunk_end =
-        std::min(max_iterations, engine.iterations() + RUN_POLL_INTERVAL);
-    while (engine.iterations() < chunk_end && engine.step()) {
-    }
+    engine.step(std::min(max_iterations - engine.iterations(), RUN_POLL_INTERVAL));
     if (control.observer != nullptr && engine.iterations() >= next_report) {
       control.observer->report(progress_of(engine));
       next_report = engine.iterations() + REPORT_INTERVAL;

@@ -26,6 +26,7 @@ add_executable(test_debug_self_check test_debug_self_check.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_parameters.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/packing.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/run_control.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/overlap_check.cpp)
 target_include_directories(test_debug_self_check PRIVATE ${PROJECT_SOURCE_DIR}/include ${PCG_INCLUDE_DIR})
 target_compile_options(test_debug_self_check PRIVATE -UNDEBUG)

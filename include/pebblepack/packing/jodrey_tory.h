@@ -57,6 +57,9 @@ class JodreyTory {
 
   /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
   bool step();
+  /// Up to `count` iterations, fewer if the run finishes first; returns false once finished.
+  /// The same iterations as `count` calls of step(), without a call per iteration.
+  bool step(std::uint64_t count);
   /// Ends the run here: verifies (no overlaps, every sphere inside) and returns the packing of
   /// the current state at the radii r~_in f_I. Its status is that of the stopping rule if
   /// finished(), else PackingStatus::stopped. The engine cannot step afterwards.
