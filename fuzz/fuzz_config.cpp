@@ -9,6 +9,11 @@
 // reaches the diameters, sieve and STL readers. The examples' meshes are left out: building the
 // mesh container costs 0.1-3 s under the sanitizers, and fuzz_stl covers the STL reader; the
 // examples that name them, like any other missing file, must give a clear error.
+//
+// Valid configs of very many spheres are not reader bugs but cost time and memory in proportion
+// (drawing 2.7e7 sieve diameters takes over 10 s under the sanitizers): inputs with more than
+// MAX_COUNT spheres in particles.count, or with particles.packing_fraction (which derives N from
+// the container's volume), in the text or an override, are skipped.
 
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +24,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include "fuzz_support.h"
 #include "pebblepack/io/config.h"
@@ -28,6 +34,35 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view OVERRIDES_MARK = "\n#--set\n";
+constexpr std::int64_t MAX_COUNT = 100000;
+
+/// Whether `text` and `overrides` would ask for more spheres than the harness allows (see the
+/// top of this file). Text that is not TOML is let through: the reader refuses it at once.
+bool too_many_spheres(std::string_view text, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    const std::size_t first = o.find_first_not_of(" \t");
+    const std::string_view key = first == std::string::npos ? "" : std::string_view(o).substr(first);
+    if (key.starts_with("particles.packing_fraction")) return true;
+    if (key.starts_with("particles.count")) {
+      const std::size_t equals = key.find('=');
+      if (equals == std::string_view::npos) continue;
+      try {
+        if (std::stoll(std::string(key.substr(equals + 1))) > MAX_COUNT) return true;
+      } catch (const std::exception&) {
+        // Not a number: the reader says so.
+      }
+    }
+  }
+  try {
+    const toml::table table = toml::parse(text);
+    if (table.at_path("particles.packing_fraction")) return true;
+    if (const auto count = table.at_path("particles.count").value<std::int64_t>()) {
+      return *count > MAX_COUNT;
+    }
+  } catch (const toml::parse_error&) {
+  }
+  return false;
+}
 
 /// The unit cube [0, 1]^3 as ASCII STL, 12 outward triangles.
 std::string unit_cube_stl() {
@@ -82,6 +117,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
     }
   }
+  if (too_many_spheres(text, overrides)) return 0;
   pebblepack::fuzz::expect_return_or_exception(
       [&] { (void)pebblepack::io::parse_pack_config(text, config_source(), overrides); });
   return 0;
