@@ -33,7 +33,9 @@ using core::Vec3;
 using grid::VerletLists;
 
 constexpr double INFINITE = std::numeric_limits<double>::infinity();
-constexpr std::uint32_t NONE = 0xffffffffu;
+constexpr std::uint32_t NONE = 0x7fffffffu;
+/// Set in Sphere::nearest while the key is only a lower bound (see Sphere::nearest).
+constexpr std::uint32_t STALE = 0x80000000u;
 /// Relative tolerance of the stopping rule r~_out <= r~_in (far above rounding, far below any
 /// physical scale).
 constexpr double STOP_TOLERANCE = 1e-12;
@@ -66,8 +68,18 @@ constexpr std::uint64_t TARGET_BUDGET_PER_SPHERE = 100;
 struct alignas(64) Sphere {
   std::uint64_t x, y, z;              ///< centre, position units
   double f;                           ///< size factor f_I
-  double key;                         ///< squared scaled distance of Eq. 2 to the nearest neighbour
-  std::uint32_t nearest;              ///< that neighbour
+  /// Squared scaled distance of Eq. 2 to the nearest neighbour, or a lower bound of it while
+  /// the STALE bit of `nearest` is set.
+  double key;
+  /// That neighbour (NONE for an empty list). When the nearest neighbour moves away, the sphere
+  /// does not look again at once: its old key is still a lower bound of the new minimum (the
+  /// other distances have not changed, the one to the nearest has grown), so the STALE bit is
+  /// set instead and the key left. A stale key only looks too small to the block minima; the
+  /// sphere looks again at its whole list if it reaches the top (settle_top), so the smallest
+  /// key, the worst pair and Eq. 1 are exactly those of eager updates. Most stale spheres never
+  /// get there: they move, or a neighbour comes closer than the old key, first (either gives
+  /// the exact key).
+  std::uint32_t nearest;
   std::uint32_t stamp;                ///< marks of the current iteration (see next_stamp)
   std::uint32_t ref_x, ref_y, ref_z;  ///< reference centre, top 32 bits of the coordinates
   std::uint32_t mark;                 ///< marks old neighbours while a list is rebuilt
@@ -374,7 +386,15 @@ class JodreyToryState {
   /// Target mode, r~_out = r~*: sets the iteration budget and keeps the best state.
   void track_target_phase();
   void mark_changed(std::uint32_t k);
-  void mark_rescan(std::uint32_t k);
+  /// Makes the smallest key exact: while the top sphere's key is stale (a lower bound), the
+  /// sphere looks again at its whole list.
+  void settle_top() {
+    for (std::uint32_t t = minimum_.top(); spheres_[t].nearest & STALE; t = minimum_.top()) {
+      rescan(t);
+      minimum_.set(t, spheres_[t].key);
+      minimum_.refresh();
+    }
+  }
   void next_stamp();
 
   std::unique_ptr<geometry::Container> container_;
@@ -413,7 +433,6 @@ class JodreyToryState {
   // Bookkeeping kept between iterations so that the loop never allocates.
   std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed, base+2: needs a rescan
   std::vector<std::uint32_t> changed_;
-  std::vector<std::uint32_t> to_rescan_;
   std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
   /// Output of gather_neighbours_of_reference: candidate spheres and their squared distances.
   std::vector<std::uint32_t> candidates_;
@@ -463,9 +482,9 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
   psd::validate_diameters(diameters_, "JodreyTory");
   const std::size_t n = diameters_.size();
   if (n < 2) throw std::invalid_argument("JodreyTory: at least 2 spheres are needed (got 1)");
-  if (n > VerletLists::MAX_ITEMS) {
-    throw std::invalid_argument(
-        fmt::format("JodreyTory: at most {} spheres (got {})", VerletLists::MAX_ITEMS, n));
+  // Sphere indices leave the top bit of Sphere::nearest free for STALE, and NONE unused.
+  if (n >= NONE) {
+    throw std::invalid_argument(fmt::format("JodreyTory: at most {} spheres (got {})", NONE - 1, n));
   }
   if (!start_centres.empty() && start_centres.size() != n) {
     throw std::invalid_argument(
@@ -663,7 +682,6 @@ JodreyToryState::JodreyToryState(const geometry::Container& container,
     }
   }
   changed_.reserve(256);
-  to_rescan_.reserve(256);
   candidates_.resize(512);
   candidate_d2_.resize(512);
 }
@@ -762,7 +780,8 @@ void JodreyToryState::rebuild_list(std::uint32_t i) {
     const std::uint32_t k = *w;
     if (spheres[k].mark == old_tag) {
       lists_.remove(k, i);
-      if (spheres[k].nearest == i) mark_rescan(k);
+      // Its key, the distance to i, stays a lower bound of the rest (see Sphere::nearest).
+      if (spheres[k].nearest == i) spheres[k].nearest = i | STALE;
     }
   }
   lists_.assign(i, candidates_.data(), count);
@@ -792,7 +811,6 @@ void JodreyToryState::rescan(std::uint32_t i) {
 void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
   Sphere* spheres = spheres_.data();
   const std::uint32_t changed_tag = stamp_base_ + 1;
-  const std::uint32_t rescan_tag = stamp_base_ + 2;
   const Sphere a = spheres[moved];
   const Vec3 unit = unit_;
   double best = INFINITE;
@@ -806,14 +824,13 @@ void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
       best = d2 / fs2;
       best_j = k;
     }
-    if (k == other || b.stamp == rescan_tag) continue;
+    if (k == other) continue;
     const double limit = b.key * fs2;
     if (b.nearest == moved) {
       if (d2 > limit) {
-        // It moved away from k: another neighbour may now be nearest.
-        if (b.stamp != changed_tag) changed_.push_back(k);
-        b.stamp = rescan_tag;
-        to_rescan_.push_back(k);
+        // It moved away from k: another neighbour may now be nearest. k's key stays, a lower
+        // bound now; k looks again only if it reaches the top (see Sphere::nearest).
+        b.nearest = moved | STALE;
         continue;
       }
     } else if (d2 < limit) {
@@ -839,7 +856,6 @@ void JodreyToryState::next_stamp() {
   }
   stamp_base_ += 2;
   changed_.clear();
-  to_rescan_.clear();
 }
 
 void JodreyToryState::mark_changed(std::uint32_t k) {
@@ -850,14 +866,6 @@ void JodreyToryState::mark_changed(std::uint32_t k) {
   }
 }
 
-void JodreyToryState::mark_rescan(std::uint32_t k) {
-  std::uint32_t& stamp = spheres_[k].stamp;
-  if (stamp != stamp_base_ + 2) {
-    if (stamp != stamp_base_ + 1) changed_.push_back(k);
-    stamp = stamp_base_ + 2;
-    to_rescan_.push_back(k);
-  }
-}
 
 bool JodreyToryState::step() {
   if (released_ || finished()) return false;
@@ -903,9 +911,9 @@ bool JodreyToryState::step() {
   if (drift2(b) > class_drift_budget2_[size_class_[j]]) rebuild_list(j);
   refresh_moved(i, j);
   refresh_moved(j, i);
-  for (const std::uint32_t k : to_rescan_) rescan(k);
   for (const std::uint32_t k : changed_) minimum_.set(k, spheres_[k].key);
   minimum_.refresh();
+  settle_top();
   ++iterations_;
 #ifndef NDEBUG
   debug_self_check();
@@ -1059,6 +1067,20 @@ void JodreyToryState::debug_self_check() const {
   [[maybe_unused]] const double brute = brute_force_inner();
   assert(std::abs(tracked - brute) <= 1e-12 * brute &&
          "JodreyTory: the tracked minimum of Eq. 2 differs from the brute-force minimum");
+  // Every key against its list: exact unless stale, and a stale key a lower bound.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Sphere& a = spheres_[i];
+    double exact = INFINITE;
+    for (const std::uint32_t* k = lists_.begin(i); k != lists_.end(i); ++k) {
+      const double fs = a.f + spheres_[*k].f;
+      exact = std::min(exact, distance2(a, spheres_[*k], unit_) / (fs * fs));
+    }
+    [[maybe_unused]] const bool stale = (a.nearest & STALE) != 0;
+    assert((a.key == exact || (stale ? a.key <= exact * (1.0 + 1e-12)
+                                     : std::abs(a.key - exact) <= 1e-12 * exact)) &&
+           "JodreyTory: a key is neither exact nor a stale lower bound");
+    assert(minimum_.key(i) == a.key && "JodreyTory: the block minima hold another key");
+  }
 }
 
 double JodreyToryState::brute_force_inner() const {
