@@ -148,8 +148,20 @@ class ReferenceGrid {
         const double gyz = cull ? gz + gap2(1, iy) : 0.0;
         if (cull && gyz >= distance2) continue;
         const std::uint32_t row = (cz * cells_[1] + wrap(first[1] + iy, cells_[1])) * cells_[0];
-        for (std::uint32_t ix = 0; ix < count[0]; ++ix) {
-          if (cull && gyz + gap2(0, ix) >= distance2) continue;
+        // Along x the cells kept form one run, found without testing each: those with
+        // max(0, |o| - 1)^2 w^2 < distance2 - gyz, i.e. |o| <= 1 + the largest whole number
+        // below sqrt(distance2 - gyz) / w (rounded up: a cell too many costs only time).
+        std::uint32_t begin_x = 0;
+        std::uint32_t end_x = count[0];
+        if (cull && offset0[0] != std::numeric_limits<std::int64_t>::min()) {
+          const double cells_within = std::sqrt(distance2 - gyz) / width[0] * (1.0 + 1e-12);
+          const std::int64_t reach_x =
+              static_cast<std::int64_t>(std::min(cells_within, 4294967296.0)) + 1;
+          begin_x = static_cast<std::uint32_t>(std::max<std::int64_t>(0, -reach_x - offset0[0]));
+          end_x = static_cast<std::uint32_t>(
+              std::clamp<std::int64_t>(reach_x - offset0[0] + 1, 0, count[0]));
+        }
+        for (std::uint32_t ix = begin_x; ix < end_x; ++ix) {
           const std::uint32_t cell = row + wrap(first[0] + ix, cells_[0]);
           f(lists_.begin(cell), lists_.end(cell));
         }

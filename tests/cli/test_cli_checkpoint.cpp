@@ -48,7 +48,9 @@ seed = 4
 directory = "out"
 )";
 
-/// A walled container: walls, pushes and the wall slack go through the checkpoint too.
+/// A walled container: walls, pushes and the wall slack go through the checkpoint too. About
+/// 1.5 s of packing here, so that the kill loop below (kills 20-300 ms after each start) kills
+/// more than three times before the run can finish.
 const std::string CYLINDER = R"([container]
 shape = "cylinder"
 radius = 0.008
@@ -59,7 +61,7 @@ count = 3000
 diameter = 1.0e-3
 
 [jodrey_tory]
-contraction_rate = 1e-3
+contraction_rate = 2e-4
 seed = 8
 
 [output]
