@@ -259,7 +259,19 @@ class JodreyToryState {
       }
       const std::uint32_t count = gather_from_grid(grids_[b], reach, class_cell_width_[b],
                                                    ref_x, ref_y, ref_z, widest * widest, kept);
-      // The exact cutoff, and i itself (in its own cell) dropped.
+      // The exact cutoff, and i itself (in its own cell) dropped. In a class of one size the
+      // widest cutoff is every candidate's, so its spheres need not be read.
+      if (class_uniform_[b]) {
+        if (b != size_class_[i]) {
+          kept = count;
+          continue;
+        }
+        for (std::uint32_t c = kept; c < count; ++c) {
+          const std::uint32_t j = candidates_[c];
+          if (j != i) candidates_[kept++] = j;
+        }
+        continue;
+      }
       for (std::uint32_t c = kept; c < count; ++c) {
         const std::uint32_t j = candidates_[c];
         const double cut = (f_i + spheres_[j].f) * outer_ + skin;
@@ -425,6 +437,8 @@ class JodreyToryState {
   /// sphere never scans the many small spheres of a cell sized for the large ones).
   std::vector<ReferenceGrid> grids_;
   std::vector<double> class_size_factor_;  ///< largest f of each size class
+  /// Whether all spheres of a size class have the same f (then its largest cutoff is exact).
+  std::vector<std::uint8_t> class_uniform_;
   std::vector<Vec3> class_cell_width_;     ///< cell edges of each class's grid (engine units)
   std::vector<std::uint8_t> size_class_;   ///< size class of each sphere
   VerletLists lists_;     ///< symmetric: j in list(i) <=> i in list(j)
@@ -692,6 +706,8 @@ void JodreyToryState::build_grids(const Vec3& edges) {
   constexpr int CLASSES = grid::MAX_SIZE_CLASS + 1;
   const std::size_t n = spheres_.size();
   std::array<double, CLASSES> largest{};
+  std::array<double, CLASSES> smallest;
+  smallest.fill(INFINITE);
   std::array<std::size_t, CLASSES> members{};
   size_class_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -699,15 +715,18 @@ void JodreyToryState::build_grids(const Vec3& edges) {
     const int c = grid::size_class(f, 1.0);
     size_class_[i] = static_cast<std::uint8_t>(c);
     largest[c] = std::max(largest[c], f);
+    smallest[c] = std::min(smallest[c], f);
     ++members[c];
   }
   std::array<std::uint8_t, CLASSES> compact{};
   class_size_factor_.clear();
+  class_uniform_.clear();
   std::vector<std::size_t> class_members;
   for (int c = 0; c < CLASSES; ++c) {
     if (members[c] == 0) continue;
     compact[c] = static_cast<std::uint8_t>(class_size_factor_.size());
     class_size_factor_.push_back(largest[c]);
+    class_uniform_.push_back(smallest[c] == largest[c]);
     class_members.push_back(members[c]);
   }
   for (std::uint8_t& c : size_class_) c = compact[c];
