@@ -3,9 +3,11 @@
 // inconsistency in the incremental data structures aborts this test.
 
 #include <cassert>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "pebblepack/core/random.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
@@ -58,6 +60,19 @@ TEST(DebugSelfCheck, WideSizeRatioRunsPassTheSelfCheck) {
   const pebblepack::geometry::Box cube({1.0, 1.0, 1.0});
   JodreyTory wide(cube, pebblepack::psd::binary_diameters(500, 1.0, 0.1, 0.9), parameters);
   EXPECT_GT(wide.run().iterations, 0u);
+}
+
+TEST(DebugSelfCheck, ContinuousSizesPassTheSelfCheck) {
+  // Diameters spread over a factor 8: size classes whose spheres differ in size, so rebuilds
+  // apply each candidate's own cutoff (one-size classes skip that pass).
+  JodreyToryParameters parameters;
+  parameters.contraction_rate = 2e-2;
+  pebblepack::core::RandomEngine random = pebblepack::core::make_random_engine(5);
+  std::vector<double> diameters;
+  for (int k = 0; k < 400; ++k) diameters.push_back(0.02 + 0.14 * pebblepack::core::uniform01(random));
+  const pebblepack::geometry::Box cube({1.0, 1.0, 1.0});
+  JodreyTory spread(cube, diameters, parameters);
+  EXPECT_GT(spread.run().iterations, 0u);
 }
 
 TEST(DebugSelfCheck, AssertionsAreLive) {
