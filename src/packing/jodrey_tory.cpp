@@ -445,7 +445,7 @@ class JodreyToryState {
   BlockMinimum minimum_;  ///< the smallest key: its sphere is one of the worst pair
 
   // Bookkeeping kept between iterations so that the loop never allocates.
-  std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed, base+2: needs a rescan
+  std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed in this iteration
   std::vector<std::uint32_t> changed_;
   std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
   /// Output of gather_neighbours_of_reference: candidate spheres and their squared distances.
@@ -873,7 +873,7 @@ void JodreyToryState::next_stamp() {
     for (Sphere& sphere : spheres_) sphere.stamp = 0;
     stamp_base_ = 0;
   }
-  stamp_base_ += 2;
+  ++stamp_base_;
   changed_.clear();
 }
 
