@@ -56,8 +56,10 @@ bool too_many_spheres(std::string_view text, const std::vector<std::string>& ove
   try {
     const toml::table table = toml::parse(text);
     if (table.at_path("particles.packing_fraction")) return true;
-    if (const auto count = table.at_path("particles.count").value<std::int64_t>()) {
-      return *count > MAX_COUNT;
+    // Integers only: toml++ would convert a float such as 1e308 to an integer out of range
+    // (undefined behaviour); the reader refuses a float count anyway.
+    if (const auto* count = table.at_path("particles.count").as_integer()) {
+      return count->get() > MAX_COUNT;
     }
   } catch (const toml::parse_error&) {
   }
