@@ -397,7 +397,13 @@ class JodreyToryState {
   void refresh_moved(std::uint32_t moved, std::uint32_t other);
   /// Target mode, r~_out = r~*: sets the iteration budget and keeps the best state.
   void track_target_phase();
-  void mark_changed(std::uint32_t k);
+  /// Files sphere k, whose record is s, in changed_ (once per iteration).
+  void mark_changed(Sphere& s, std::uint32_t k) {
+    if (s.stamp != stamp_) {
+      s.stamp = stamp_;
+      changed_.push_back(k);
+    }
+  }
   /// Makes the smallest key exact: while the top sphere's key is stale (a lower bound), the
   /// sphere looks again at its whole list.
   void settle_top() {
@@ -445,7 +451,7 @@ class JodreyToryState {
   BlockMinimum minimum_;  ///< the smallest key: its sphere is one of the worst pair
 
   // Bookkeeping kept between iterations so that the loop never allocates.
-  std::uint32_t stamp_base_ = 0;  ///< Sphere::stamp base+1: key changed in this iteration
+  std::uint32_t stamp_ = 0;  ///< Sphere::stamp of the spheres in changed_ this iteration
   std::vector<std::uint32_t> changed_;
   std::uint32_t list_tag_ = 0;  ///< Sphere::mark of the old neighbours in the current rebuild
   /// Output of gather_neighbours_of_reference: candidate spheres and their squared distances.
@@ -829,7 +835,6 @@ void JodreyToryState::rescan(std::uint32_t i) {
 
 void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
   Sphere* spheres = spheres_.data();
-  const std::uint32_t changed_tag = stamp_base_ + 1;
   const Sphere a = spheres[moved];
   const Vec3 unit = unit_;
   double best = INFINITE;
@@ -858,33 +863,21 @@ void JodreyToryState::refresh_moved(std::uint32_t moved, std::uint32_t other) {
       continue;
     }
     b.key = d2 / fs2;
-    if (b.stamp != changed_tag) {
-      b.stamp = changed_tag;
-      changed_.push_back(k);
-    }
+    mark_changed(b, k);
   }
   spheres[moved].nearest = best_j;
   spheres[moved].key = best;
-  mark_changed(moved);
+  mark_changed(spheres[moved], moved);
 }
 
 void JodreyToryState::next_stamp() {
-  if (stamp_base_ >= 0xfffffff0u) {
+  if (stamp_ == 0xffffffffu) {
     for (Sphere& sphere : spheres_) sphere.stamp = 0;
-    stamp_base_ = 0;
+    stamp_ = 0;
   }
-  ++stamp_base_;
+  ++stamp_;
   changed_.clear();
 }
-
-void JodreyToryState::mark_changed(std::uint32_t k) {
-  std::uint32_t& stamp = spheres_[k].stamp;
-  if (stamp <= stamp_base_) {
-    stamp = stamp_base_ + 1;
-    changed_.push_back(k);
-  }
-}
-
 
 bool JodreyToryState::step() {
   if (released_ || finished()) return false;
