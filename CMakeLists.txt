@@ -42,7 +42,7 @@ add_library(pebblepack
   src/geometry/box.cpp
   src/geometry/cylinder.cpp
   src/geometry/annulus.cpp
-  src/geometry/sphere.cpp
+  src/geometry/spherical_container.cpp
   src/geometry/triangle_bvh.cpp
   src/geometry/triangle_mesh.cpp
   src/psd/size_distribution.cpp
@@ -83,6 +83,14 @@ add_library(pebblepack_analysis
   src/analysis/histogram.cpp
   src/analysis/analysis.cpp
   src/analysis/packing_fraction_profile.cpp
+  src/analysis/profile/quadrature.cpp
+  src/analysis/profile/profile_bins.cpp
+  src/analysis/profile/plane_clipping.cpp
+  src/analysis/shapes/box_profiles.cpp
+  src/analysis/shapes/cylinder_profiles.cpp
+  src/analysis/shapes/annulus_profiles.cpp
+  src/analysis/shapes/spherical_container_profiles.cpp
+  src/analysis/shapes/triangle_mesh_profiles.cpp
   src/analysis/coordination.cpp
   src/analysis/pair_correlation.cpp
   src/analysis/bond_order.cpp
@@ -97,52 +105,62 @@ if(PEBBLEPACK_NATIVE)
 endif()
 
 add_library(pebblepack_io
-  src/io/config.cpp
-  src/io/container_config.cpp
-  src/io/analysis_config.cpp
-  src/io/particles_config.cpp
-  src/io/packing_csv.cpp
-  src/io/summary_json.cpp
-  src/io/json_writer.cpp
-  src/io/analysis_output.cpp
-  src/io/diameters_file.cpp
-  src/io/sieve_table.cpp
   src/io/atomic_file.cpp
-  src/io/sweep_table.cpp
-  src/io/checkpoint_file.cpp
-  src/io/stl_reader.cpp
-  src/io/dem_config.cpp
-  src/io/sphere_types.cpp
-  src/io/lammps_data.cpp
-  src/io/liggghts_script.cpp
-  src/io/xyzr_text.cpp
-  src/io/container_surface.cpp
-  src/io/vtk_polydata.cpp
-  src/io/export_formats.cpp
+  # config/: the TOML config and the inputs it names
+  src/io/config/config.cpp
+  src/io/config/container_config.cpp
+  src/io/config/particles_config.cpp
+  src/io/config/analysis_config.cpp
+  src/io/config/dem_config.cpp
+  src/io/config/diameters_file.cpp
+  src/io/config/sieve_table.cpp
+  # formats/: packing files and the DEM and ParaView exports
+  src/io/formats/packing_csv.cpp
+  src/io/formats/xyzr_text.cpp
+  src/io/formats/stl_reader.cpp
+  src/io/formats/sphere_types.cpp
+  src/io/formats/lammps_data.cpp
+  src/io/formats/liggghts_script.cpp
+  src/io/formats/container_surface.cpp
+  src/io/formats/vtk_polydata.cpp
+  src/io/formats/export_formats.cpp
+  # records/: what a run leaves besides its packing
+  src/io/records/json_writer.cpp
+  src/io/records/summary_json.cpp
+  src/io/records/analysis_output.cpp
+  src/io/records/checkpoint_file.cpp
+  src/io/records/sweep_table.cpp
 )
 add_library(pebblepack::io ALIAS pebblepack_io)
 target_link_libraries(pebblepack_io PUBLIC pebblepack pebblepack_analysis tomlplusplus::tomlplusplus
                       PRIVATE pebblepack_warnings)
 
-add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
-               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp apps/pebblepack/sweep.cpp
-               apps/pebblepack/checkpointed_run.cpp)
-set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
-target_link_libraries(pebblepack_cli PRIVATE pebblepack_io CLI11::CLI11 pebblepack_warnings)
-# `pebblepack sweep` under mpirun (docs/sweep.md): Open MPI from Debian, optional. Without it the
-# sweep runs on local threads only.
+# The run layer (docs/design.md): a pack run from config to files, and the sweep runner on
+# threads or, with Open MPI from Debian (optional), over MPI ranks (docs/sweep.md).
+add_library(pebblepack_run
+  src/run/pack_run.cpp
+  src/run/sweep.cpp
+)
+add_library(pebblepack::run ALIAS pebblepack_run)
+target_link_libraries(pebblepack_run PUBLIC pebblepack_io PRIVATE pebblepack_warnings)
 option(PEBBLEPACK_WITH_MPI "Let pebblepack sweep spread its runs over MPI ranks (if MPI is found)" ON)
 set(PEBBLEPACK_HAVE_MPI OFF)
 if(PEBBLEPACK_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     set(PEBBLEPACK_HAVE_MPI ON)
-    target_link_libraries(pebblepack_cli PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(pebblepack_cli PRIVATE PEBBLEPACK_WITH_MPI=1)
+    target_sources(pebblepack_run PRIVATE src/run/sweep_mpi.cpp)
+    target_link_libraries(pebblepack_run PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(pebblepack_run PRIVATE PEBBLEPACK_WITH_MPI=1)
   else()
     message(STATUS "pebblepack: MPI not found (libopenmpi-dev): sweep runs on threads only")
   endif()
 endif()
+
+add_executable(pebblepack_cli apps/pebblepack/main.cpp apps/pebblepack/progress_bar.cpp
+               apps/pebblepack/figures.cpp apps/pebblepack/interrupt.cpp apps/pebblepack/sweep.cpp)
+set_target_properties(pebblepack_cli PROPERTIES OUTPUT_NAME pebblepack)
+target_link_libraries(pebblepack_cli PRIVATE pebblepack_run CLI11::CLI11 pebblepack_warnings)
 # The figures package (python/pebblepack) is run from the source tree.
 target_compile_definitions(pebblepack_cli PRIVATE
                            PEBBLEPACK_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
@@ -163,9 +181,9 @@ if(PEBBLEPACK_BUILD_PYTHON)
     set_target_properties(pebblepack_python PROPERTIES
       OUTPUT_NAME _core
       LIBRARY_OUTPUT_DIRECTORY ${PEBBLEPACK_PYTHON_BUILD_DIR}/pebblepack)
-    target_link_libraries(pebblepack_python PRIVATE pebblepack_io pebblepack_warnings)
+    target_link_libraries(pebblepack_python PRIVATE pebblepack_run pebblepack_warnings)
     # The module is linked from the static libraries, which must then be position independent.
-    set_target_properties(pebblepack pebblepack_analysis pebblepack_io PROPERTIES
+    set_target_properties(pebblepack pebblepack_analysis pebblepack_io pebblepack_run PROPERTIES
                           POSITION_INDEPENDENT_CODE ON)
     # The pure-Python files of the package, copied next to the module whenever they change.
     file(GLOB PEBBLEPACK_PYTHON_SOURCES CONFIGURE_DEPENDS

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/io/checkpoint_file.h"
+#include "pebblepack/io/records/checkpoint_file.h"
 #include "pebblepack/packing/jodrey_tory.h"
 
 namespace {

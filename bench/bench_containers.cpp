@@ -19,7 +19,7 @@
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/io/stl_reader.h"
+#include "pebblepack/io/formats/stl_reader.h"
 #include "pebblepack/packing/jodrey_tory.h"
 
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "pebblepack/io/checkpoint_file.h"
+#include "pebblepack/io/records/checkpoint_file.h"
 
 namespace {
 

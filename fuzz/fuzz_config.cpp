@@ -27,7 +27,7 @@
 #include <toml++/toml.h>
 
 #include "fuzz_support.h"
-#include "pebblepack/io/config.h"
+#include "pebblepack/io/config/config.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "pebblepack/io/packing_csv.h"
+#include "pebblepack/io/formats/packing_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::istringstream in(std::string(pebblepack::fuzz::as_text(data, size)));

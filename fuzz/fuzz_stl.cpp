@@ -12,7 +12,7 @@
 #include "fuzz_support.h"
 #include "pebblepack/core/vec3.h"
 #include "pebblepack/geometry/triangle_mesh.h"
-#include "pebblepack/io/stl_reader.h"
+#include "pebblepack/io/formats/stl_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using pebblepack::core::Vec3;

@@ -13,10 +13,10 @@
 #include <string_view>
 
 #include "fuzz_support.h"
-#include "pebblepack/io/diameters_file.h"
-#include "pebblepack/io/sieve_table.h"
-#include "pebblepack/io/summary_json.h"
-#include "pebblepack/io/xyzr_text.h"
+#include "pebblepack/io/config/diameters_file.h"
+#include "pebblepack/io/config/sieve_table.h"
+#include "pebblepack/io/records/summary_json.h"
+#include "pebblepack/io/formats/xyzr_text.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace io = pebblepack::io;

@@ -15,22 +15,18 @@
 #include <CLI/CLI.hpp>
 
 #include "pebblepack/analysis/analysis.h"
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
-#include "pebblepack/io/analysis_output.h"
+#include "pebblepack/geometry/shapes.h"
+#include "pebblepack/io/records/analysis_output.h"
 #include "pebblepack/io/atomic_file.h"
-#include "pebblepack/io/checkpoint_file.h"
-#include "pebblepack/io/config.h"
-#include "pebblepack/io/export_formats.h"
-#include "pebblepack/io/packing_csv.h"
-#include "pebblepack/io/summary_json.h"
-#include "pebblepack/io/xyzr_text.h"
+#include "pebblepack/io/records/checkpoint_file.h"
+#include "pebblepack/io/config/config.h"
+#include "pebblepack/io/formats/export_formats.h"
+#include "pebblepack/io/formats/packing_csv.h"
+#include "pebblepack/io/records/summary_json.h"
+#include "pebblepack/io/formats/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/run_control.h"
-#include "checkpointed_run.h"
+#include "pebblepack/run/pack_run.h"
 #include "figures.h"
 #include "interrupt.h"
 #include "progress_bar.h"
@@ -164,23 +160,27 @@ std::string periodic_note(const geometry::Container& container) {
 std::string describe(const io::ContainerConfig& config) {
   const geometry::Container& c = *config.container;
   if (c.scales_with_packing()) return "a periodic box";
-  if (const auto* box = dynamic_cast<const geometry::Box*>(&c)) {
-    const core::Vec3& e = box->edges();
-    return fmt::format("a box {:.6g} x {:.6g} x {:.6g}{}", e.x, e.y, e.z, periodic_note(c));
-  }
-  if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(&c)) {
-    return fmt::format("a cylinder R = {:.6g}, H = {:.6g}{}", cylinder->radius(),
-                       cylinder->height(), periodic_note(c));
-  }
-  if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(&c)) {
-    return fmt::format("an annulus R_i = {:.6g}, R_o = {:.6g}, H = {:.6g}{}",
-                       annulus->inner_radius(), annulus->outer_radius(), annulus->height(),
-                       periodic_note(c));
-  }
-  if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(&c)) {
-    return fmt::format("a sphere R = {:.6g}", sphere->radius());
-  }
-  return fmt::format("the mesh '{}' (volume {:.6g})", config.file.string(), c.volume());
+  return geometry::visit(
+      c, [](const geometry::PeriodicBox&) { return std::string("a periodic box"); },
+      [&](const geometry::Box& box) {
+        const core::Vec3& e = box.edges();
+        return fmt::format("a box {:.6g} x {:.6g} x {:.6g}{}", e.x, e.y, e.z, periodic_note(c));
+      },
+      [&](const geometry::Cylinder& cylinder) {
+        return fmt::format("a cylinder R = {:.6g}, H = {:.6g}{}", cylinder.radius(),
+                           cylinder.height(), periodic_note(c));
+      },
+      [&](const geometry::Annulus& annulus) {
+        return fmt::format("an annulus R_i = {:.6g}, R_o = {:.6g}, H = {:.6g}{}",
+                           annulus.inner_radius(), annulus.outer_radius(), annulus.height(),
+                           periodic_note(c));
+      },
+      [](const geometry::SphericalContainer& sphere) {
+        return fmt::format("a sphere R = {:.6g}", sphere.radius());
+      },
+      [&](const geometry::TriangleMesh& mesh) {
+        return fmt::format("the mesh '{}' (volume {:.6g})", config.file.string(), mesh.volume());
+      });
 }
 
 void print_summary(const io::PackConfig& config, const packing::Packing& result,
@@ -211,24 +211,19 @@ void print_summary(const io::PackConfig& config, const packing::Packing& result,
   }
 }
 
-/// Analyses `spheres` in `container`, writes the results into `directory` (created if missing;
-/// nothing is left there on failure) and draws the figures if `figures`. Prints a summary unless
-/// `quiet`; a failure to draw the figures is a warning, the numbers stand. Writes nothing if
-/// interrupted (cli::interrupt_flag) while analysing.
+/// Analyses `spheres` in `container` into `directory` (run::analyze_and_write) and draws the
+/// figures if `figures`. Prints a summary unless `quiet`; a failure to draw the figures is a
+/// warning, the numbers stand. Writes nothing if interrupted while analysing.
 void analyze_and_write(const analysis::Spheres& spheres, const geometry::Container& container,
                        const io::AnalysisConfig& config, const io::ContainerConfig& container_config,
                        const fs::path& directory, const std::vector<std::int64_t>& ids,
                        bool figures, bool quiet) {
-  const analysis::Analysis result = analysis::analyze(spheres, container, config.parameters);
-  if (cli::interrupt_flag().load() != 0) return;
-  const io::OutputDirectory created = io::prepare_output_directory(directory);
-  std::vector<fs::path> files;
-  try {
-    files = io::write_analysis(directory, spheres, result, config, container, container_config, ids);
-  } catch (...) {
-    io::remove_created_directories(created);
-    throw;
+  run::WrittenAnalysis written;
+  if (!run::analyze_and_write(spheres, container, config, container_config, directory, ids,
+                              &cli::interrupt_flag(), written)) {
+    return;
   }
+  const analysis::Analysis& result = written.result;
   std::string figure_problem;
   if (figures) figure_problem = cli::draw_figures(directory);
   if (!figure_problem.empty()) fmt::print(stderr, "warning: figures not drawn: {}\n", figure_problem);
@@ -241,7 +236,7 @@ void analyze_and_write(const analysis::Spheres& spheres, const geometry::Contain
   fmt::print("  Q6, mean q6       {:.4f}, {:.4f}\n", result.bond_order.global_q6,
              result.bond_order.mean_q6);
   for (const std::string& note : result.notes) fmt::print("  note: {}\n", note);
-  fmt::print("  wrote             {} ({} files){}\n", directory.string(), files.size(),
+  fmt::print("  wrote             {} ({} files){}\n", directory.string(), written.files.size(),
              figures && figure_problem.empty() ? ", figures in figures/" : "");
 }
 
@@ -250,13 +245,7 @@ int run_analyze(const AnalyzeOptions& options) {
   const fs::path packing_path = options.packing;
   io::PackingCsv csv = io::read_packing_csv(packing_path);
   analysis::Spheres spheres{std::move(csv.centres), std::move(csv.radii)};
-  std::unique_ptr<geometry::Container> periodic_box;
-  const geometry::Container* container = config.container.container.get();
-  if (container->scales_with_packing()) {
-    periodic_box = std::make_unique<geometry::PeriodicBox>(
-        io::read_summary_box_edges(packing_path.parent_path() / "summary.json"));
-    container = periodic_box.get();
-  }
+  const auto container = run::container_of_packing_file(config.container, packing_path);
   const fs::path directory =
       options.output.empty() ? packing_path.parent_path() / "analysis" : fs::path(options.output);
   analyze_and_write(spheres, *container, config.analysis, config.container, directory, csv.ids,
@@ -277,15 +266,10 @@ int run_convert(const ConvertOptions& options) {
   }
   io::ConvertConfig config;
   if (!options.config.empty()) config = io::read_convert_config(options.config);
-  std::unique_ptr<geometry::Container> periodic_box;
-  const geometry::Container* container = config.container.container.get();
-  if (needs_container && container->scales_with_packing()) {
-    periodic_box = std::make_unique<geometry::PeriodicBox>(
-        io::read_summary_box_edges(packing_path.parent_path() / "summary.json"));
-    container = periodic_box.get();
-  }
-  const geometry::PeriodicBox unused_box;  // csv and yade do not look at the container
-  if (!container) container = &unused_box;
+  // csv and yade do not look at the container: any will do.
+  const auto container = needs_container
+                             ? run::container_of_packing_file(config.container, packing_path)
+                             : std::make_shared<const geometry::PeriodicBox>();
   std::error_code ec;
   for (const fs::path& file : io::export_files(format, main_file, *container)) {
     if (fs::equivalent(file, packing_path, ec)) {
@@ -319,13 +303,10 @@ std::string resume_command(const PackOptions& options, const fs::path& directory
 /// config's run).
 packing::JodreyTory make_engine(const io::PackConfig& config, const PackOptions& options,
                                 const fs::path& checkpoint_path) {
-  if (options.resume.empty()) {
-    // A periodic box comes at unit edges; its final edges follow from the packing (DESIGN.md 1).
-    return {*config.container.container, config.diameters, config.jodrey_tory};
-  }
+  if (options.resume.empty()) return run::make_engine(config);
   const packing::JodreyToryCheckpoint checkpoint = io::read_checkpoint_file(checkpoint_path);
   try {
-    return {*config.container.container, config.diameters, config.jodrey_tory, checkpoint};
+    return run::restore_engine(config, checkpoint);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(fmt::format("--resume {}: {}", options.resume, e.what()));
   }
@@ -363,7 +344,8 @@ int run_pack(const PackOptions& options) {
     packing::JodreyTory engine = make_engine(config, options, checkpoint_path);
     cli::ProgressBar progress(cli::ProgressBar::wanted(options.quiet));
     const auto start = std::chrono::steady_clock::now();
-    end = cli::run_with_checkpoints(engine, config, checkpoint_path, &progress);
+    end = run::run_with_checkpoints(engine, config, checkpoint_path, &progress,
+                                    &cli::interrupt_flag());
     const double wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
@@ -378,32 +360,7 @@ int run_pack(const PackOptions& options) {
     }
     result = engine.finish();
 
-    // Written whatever the status: a target not reached still leaves a valid packing, the best;
-    // a stopped run its state so far.
-    const fs::path csv = config.output_directory / "packing.csv";
-    const fs::path summary = config.output_directory / "summary.json";
-    io::AtomicFileSet files;
-    files.add(csv, [&](std::ostream& out) { io::write_packing_csv(out, result); });
-    files.add(summary, [&](std::ostream& out) {
-      io::write_summary_json(out, config, result, wall_seconds);
-    });
-    // The formats of output.formats (docs/dem.md), for the container as packed.
-    std::vector<fs::path> written = {csv, summary};
-    const geometry::PeriodicBox packed_box(result.box_edges);
-    const geometry::Container& packed = config.container.container->scales_with_packing()
-                                            ? packed_box
-                                            : *config.container.container;
-    io::PackingCsv spheres{{}, result.centres, result.radii};
-    for (std::size_t i = 0; i < spheres.radii.size(); ++i) {
-      spheres.ids.push_back(static_cast<std::int64_t>(i) + 1);
-    }
-    for (const std::string& format : config.output_formats) {
-      if (format == "csv") continue;  // packing.csv, written above
-      io::add_export(files, format,
-                     io::export_main_file(format, config.output_directory / "packing"),
-                     {spheres, packed, config.dem}, written);
-    }
-    files.commit();
+    const std::vector<fs::path> written = run::write_pack_outputs(config, result, wall_seconds);
     // A finished run needs its checkpoint no more; a stopped one keeps it for --resume.
     if (end == packing::RunEnd::finished) {
       std::error_code ignored;
@@ -415,13 +372,9 @@ int run_pack(const PackOptions& options) {
     throw;
   }
   if (config.analysis.enabled && !options.no_analysis && cli::interrupt_flag().load() == 0) {
-    // The container as packed: a periodic box at its final edges, a fixed one as given.
-    const geometry::PeriodicBox final_box(result.box_edges);
-    const geometry::Container& container = config.container.container->scales_with_packing()
-                                               ? final_box
-                                               : *config.container.container;
     const analysis::Spheres spheres{result.centres, result.radii};
-    analyze_and_write(spheres, container, config.analysis, config.container,
+    analyze_and_write(spheres, *run::packed_container(config.container, result.box_edges),
+                      config.analysis, config.container,
                       config.output_directory / "analysis", {}, config.analysis.figures,
                       options.quiet);
   }

@@ -18,7 +18,7 @@ files: after ``cmake --build build`` use ``PYTHONPATH=build/python /usr/bin/pyth
 import math as _math
 import os as _os
 
-__all__ = ["pack", "read", "Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus",
+__all__ = ["pack", "read", "sweep", "Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus",
            "Sphere", "to_toml", "SizeDistribution", "Mono", "Binary", "Discrete", "Uniform",
            "Normal", "Lognormal", "Sieve", "FromFile"]
 
@@ -158,6 +158,39 @@ def pack(config, overrides=None, progress=None):
     if isinstance(config, dict):
         return core.pack_text(_config_text(config), "<dict>", texts, progress)
     return core.pack_file(_os.fspath(config), texts, progress)
+
+
+def sweep(config, vary, samples=1, overrides=None, output=None, threads=0, keep_packings=False):
+    """Runs an ensemble or parameter sweep as ``pebblepack sweep`` does and returns its table.
+
+    ``config`` is a TOML config file path. ``vary`` maps config keys to their values
+    (``{"jodrey_tory.contraction_rate": [1e-3, 1e-4]}``): the cross product is run, ``samples``
+    seeds each (derived from jodrey_tory.seed as on the command line). ``overrides`` apply to
+    every run (as for pack). The runs go to ``output`` (default: output.directory + "/sweep")
+    as DIR/sweep.csv and DIR/sweep.json, on ``threads`` local threads (0: every core); running
+    the same sweep again runs only what is missing. Returns the dict of DIR/sweep.json
+    (``points`` with the mean, standard deviation and standard error of phi per point) with
+    ``rows`` (the rows of DIR/sweep.csv as dicts of strings, one per run), ``status``
+    ("completed" or "runs failed") and ``directory`` added.
+
+    Raises ValueError for a bad config or vary, as the command line does.
+    """
+    import csv
+    import json
+    core = _load_core()
+    if isinstance(vary, dict):
+        vary = [f"{key}=" + ",".join(_toml_value(v, key) for v in values)
+                for key, values in vary.items()]
+    outcome = core.sweep(_os.fspath(config), [str(v) for v in vary], int(samples),
+                         _override_texts(overrides), _os.fspath(output or ""), int(threads),
+                         bool(keep_packings))
+    with open(_os.path.join(outcome["directory"], "sweep.json"), encoding="utf-8") as f:
+        table = json.load(f)
+    with open(_os.path.join(outcome["directory"], "sweep.csv"), encoding="utf-8", newline="") as f:
+        table["rows"] = list(csv.DictReader(f))
+    table["status"] = outcome["status"]
+    table["directory"] = _os.fspath(outcome["directory"])
+    return table
 
 
 def read(path, container=None, config=None, overrides=None):

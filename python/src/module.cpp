@@ -24,15 +24,17 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/io/atomic_file.h"
-#include "pebblepack/io/config.h"
-#include "pebblepack/io/export_formats.h"
-#include "pebblepack/io/packing_csv.h"
-#include "pebblepack/io/summary_json.h"
-#include "pebblepack/io/xyzr_text.h"
+#include "pebblepack/io/config/config.h"
+#include "pebblepack/io/formats/export_formats.h"
+#include "pebblepack/io/formats/packing_csv.h"
+#include "pebblepack/io/records/summary_json.h"
+#include "pebblepack/io/formats/xyzr_text.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/run_control.h"
+#include "pebblepack/run/pack_run.h"
+#include "pebblepack/run/sweep.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -130,10 +132,7 @@ ContainerPtr clone(const geometry::Container& c) { return ContainerPtr(c.clone()
 
 /// The container a packing is in: a periodic box at its final edges, a fixed one as given.
 ContainerPtr packed_container(const io::PackConfig& config, const packing::Packing& result) {
-  if (config.container.container->scales_with_packing()) {
-    return std::make_shared<geometry::PeriodicBox>(result.box_edges);
-  }
-  return clone(*config.container.container);
+  return clone(*run::packed_container(config.container, result.box_edges));
 }
 
 /// Reports progress to a Python callable (or nobody), checking for Ctrl-C. Called with the GIL
@@ -164,7 +163,7 @@ PyPacking run_pack(ConfigSource source, py::object progress) {
   double wall_seconds = 0.0;
   {
     py::gil_scoped_release release;
-    packing::JodreyTory engine(*config.container.container, config.diameters, config.jodrey_tory);
+    packing::JodreyTory engine = run::make_engine(config);
     const auto start = std::chrono::steady_clock::now();
     // The CLI's run loop: progress reports (which check for Ctrl-C and raise it as
     // KeyboardInterrupt) and the run limits of the config (status "stopped"); no checkpoints.
@@ -369,14 +368,7 @@ PyPacking read_packing(const fs::path& path, ContainerPtr container) {
 /// a periodic box takes its edges from the summary.json beside the packing).
 PyPacking read_with_config(const fs::path& path, ConfigSource source) {
   io::PackConfig config = source.read();
-  ContainerPtr container;
-  if (config.container.container->scales_with_packing()) {
-    container = std::make_shared<geometry::PeriodicBox>(
-        io::read_summary_box_edges(path.parent_path() / "summary.json"));
-  } else {
-    container = clone(*config.container.container);
-  }
-  PyPacking out = read_packing(path, std::move(container));
+  PyPacking out = read_packing(path, clone(*run::container_of_packing_file(config.container, path)));
   out.config_source = std::move(source);
   out.config = std::move(config);
   return out;
@@ -485,11 +477,11 @@ PYBIND11_MODULE(_core, m) {
             .format(a.inner_radius(), a.outer_radius(), a.height(), a.periodic_axes()[2]);
       });
 
-  py::class_<geometry::Sphere, geometry::Container, std::shared_ptr<geometry::Sphere>>(
+  py::class_<geometry::SphericalContainer, geometry::Container, std::shared_ptr<geometry::SphericalContainer>>(
       m, "Sphere", "A spherical container centred at the origin.")
       .def(py::init<double>(), py::arg("radius"), "Sphere(radius).")
-      .def_property_readonly("radius", &geometry::Sphere::radius, "Radius.")
-      .def("__repr__", [](const geometry::Sphere& s) {
+      .def_property_readonly("radius", &geometry::SphericalContainer::radius, "Radius.")
+      .def("__repr__", [](const geometry::SphericalContainer& s) {
         return py::str("Sphere(radius={})").format(s.radius());
       });
 
@@ -561,6 +553,33 @@ PYBIND11_MODULE(_core, m) {
         },
         py::arg("path"), py::arg("text"), py::arg("name"), py::arg("overrides"),
         "Reads a packing file in the [container] of config TOML text.");
+  m.def("sweep", [](const fs::path& config, std::vector<std::string> vary, std::size_t samples,
+                    std::vector<std::string> overrides, const fs::path& output, std::size_t threads,
+                    bool keep_packings) {
+          run::SweepRequest request;
+          request.config = config;
+          request.vary = std::move(vary);
+          request.samples = samples;
+          request.overrides = std::move(overrides);
+          request.output = output;
+          request.threads = threads;
+          request.keep_packings = keep_packings;
+          run::SweepOutcome outcome;
+          {
+            py::gil_scoped_release release;
+            outcome = run::run_sweep(request, nullptr, nullptr);
+          }
+          py::dict d;
+          d["status"] = outcome.status == run::SweepOutcome::Status::completed ? "completed"
+                        : outcome.status == run::SweepOutcome::Status::runs_failed
+                            ? "runs failed"
+                            : "interrupted";
+          d["directory"] = outcome.directory;
+          return d;
+        },
+        py::arg("config"), py::arg("vary"), py::arg("samples"), py::arg("overrides"),
+        py::arg("output"), py::arg("threads"), py::arg("keep_packings"),
+        "Runs a sweep as pebblepack sweep does (run/sweep.h); returns its status and directory.");
   m.def("output_format_names", &io::output_format_names, "The formats Packing.write accepts.");
   m.def("config_diameters", [](std::string text, const std::string& name,
                                std::vector<std::string> overrides) {

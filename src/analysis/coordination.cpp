@@ -6,11 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/shapes.h"
 #include "pebblepack/grid/close_pairs.h"
 
 namespace pebblepack::analysis {
@@ -29,39 +25,35 @@ std::uint32_t walls_touched(const geometry::Container& container, const core::Ve
   const auto touch = [&](double centre_to_wall) {
     if (centre_to_wall < reach) ++count;
   };
-  if (dynamic_cast<const geometry::PeriodicBox*>(&container) != nullptr) return 0;
-  if (const auto* box = dynamic_cast<const geometry::Box*>(&container)) {
-    const std::array<bool, 3> periodic = box->periodic_axes();
-    for (int a = 0; a < 3; ++a) {
-      if (periodic[a]) continue;
-      touch(centre[a]);
-      touch(box->edges()[a] - centre[a]);
-    }
-    return count;
-  }
   const double rho = std::hypot(centre.x, centre.y);
-  if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(&container)) {
-    touch(cylinder->radius() - rho);
-    if (!cylinder->periodic_axes()[2]) {
-      touch(centre.z);
-      touch(cylinder->height() - centre.z);
-    }
-    return count;
-  }
-  if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(&container)) {
-    touch(annulus->outer_radius() - rho);
-    touch(rho - annulus->inner_radius());
-    if (!annulus->periodic_axes()[2]) {
-      touch(centre.z);
-      touch(annulus->height() - centre.z);
-    }
-    return count;
-  }
-  if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(&container)) {
-    touch(sphere->radius() - core::norm(centre));
-    return count;
-  }
-  touch(container.signed_distance(centre, nullptr));
+  const auto end_plates = [&](double height, bool periodic_z) {
+    if (periodic_z) return;
+    touch(centre.z);
+    touch(height - centre.z);
+  };
+  geometry::visit(
+      container, [](const geometry::PeriodicBox&) {},
+      [&](const geometry::Box& box) {
+        const std::array<bool, 3> periodic = box.periodic_axes();
+        for (int a = 0; a < 3; ++a) {
+          if (periodic[a]) continue;
+          touch(centre[a]);
+          touch(box.edges()[a] - centre[a]);
+        }
+      },
+      [&](const geometry::Cylinder& cylinder) {
+        touch(cylinder.radius() - rho);
+        end_plates(cylinder.height(), cylinder.periodic_axes()[2]);
+      },
+      [&](const geometry::Annulus& annulus) {
+        touch(annulus.outer_radius() - rho);
+        touch(rho - annulus.inner_radius());
+        end_plates(annulus.height(), annulus.periodic_axes()[2]);
+      },
+      [&](const geometry::SphericalContainer& sphere) {
+        touch(sphere.radius() - core::norm(centre));
+      },
+      [&](const geometry::TriangleMesh& mesh) { touch(mesh.signed_distance(centre, nullptr)); });
   return count;
 }
 

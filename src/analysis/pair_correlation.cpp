@@ -9,11 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/shapes.h"
 #include "sorted_cells.h"
 
 namespace pebblepack::analysis {
@@ -53,28 +49,35 @@ const std::vector<core::Vec3>& quadrature_directions() {
 class RayCutter {
  public:
   explicit RayCutter(const geometry::Container& container) {
-    if (const auto* box = dynamic_cast<const geometry::Box*>(&container)) {
-      kind_ = Kind::box;
-      edges_ = box->edges();
-      periodic_ = box->periodic_axes();
-    } else if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(&container)) {
-      kind_ = Kind::cylinder;
-      outer_ = cylinder->radius();
-      height_ = cylinder->height();
-      periodic_ = cylinder->periodic_axes();
-    } else if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(&container)) {
-      kind_ = Kind::annulus;
-      inner_ = annulus->inner_radius();
-      outer_ = annulus->outer_radius();
-      height_ = annulus->height();
-      periodic_ = annulus->periodic_axes();
-    } else if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(&container)) {
-      kind_ = Kind::sphere;
-      outer_ = sphere->radius();
-    } else if (dynamic_cast<const geometry::PeriodicBox*>(&container) != nullptr) {
-      kind_ = Kind::box;
-      periodic_ = {true, true, true};
-    }
+    geometry::visit(
+        container,
+        [&](const geometry::PeriodicBox&) {
+          kind_ = Kind::box;
+          periodic_ = {true, true, true};
+        },
+        [&](const geometry::Box& box) {
+          kind_ = Kind::box;
+          edges_ = box.edges();
+          periodic_ = box.periodic_axes();
+        },
+        [&](const geometry::Cylinder& cylinder) {
+          kind_ = Kind::cylinder;
+          outer_ = cylinder.radius();
+          height_ = cylinder.height();
+          periodic_ = cylinder.periodic_axes();
+        },
+        [&](const geometry::Annulus& annulus) {
+          kind_ = Kind::annulus;
+          inner_ = annulus.inner_radius();
+          outer_ = annulus.outer_radius();
+          height_ = annulus.height();
+          periodic_ = annulus.periodic_axes();
+        },
+        [&](const geometry::SphericalContainer& sphere) {
+          kind_ = Kind::sphere;
+          outer_ = sphere.radius();
+        },
+        [&](const geometry::TriangleMesh&) { kind_ = Kind::other; });
   }
 
   /// Whether the shape has a closed form.

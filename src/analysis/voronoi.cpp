@@ -12,12 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
-#include "pebblepack/geometry/triangle_mesh.h"
+#include "pebblepack/geometry/shapes.h"
 
 namespace pebblepack::analysis {
 namespace {
@@ -154,25 +149,25 @@ struct Layout {
 
 Layout layout_of(const geometry::Container& container) {
   Layout layout;
-  if (dynamic_cast<const geometry::PeriodicBox*>(&container) != nullptr ||
-      dynamic_cast<const geometry::Box*>(&container) != nullptr) {
-    return layout;
-  }
-  layout.exact = false;
-  if (const auto* cylinder = dynamic_cast<const geometry::Cylinder*>(&container)) {
-    layout.kind = WallKind::cylinder;
-    layout.outer_radius = cylinder->radius();
-  } else if (const auto* annulus = dynamic_cast<const geometry::Annulus*>(&container)) {
-    layout.kind = WallKind::annulus;
-    layout.outer_radius = annulus->outer_radius();
-    layout.inner_radius = annulus->inner_radius();
-  } else if (const auto* sphere = dynamic_cast<const geometry::Sphere*>(&container)) {
-    layout.kind = WallKind::sphere;
-    layout.outer_radius = sphere->radius();
-  } else {
-    // TriangleMesh, and any other shape: served through signed_distance alone.
-    layout.kind = WallKind::mesh;
-  }
+  const auto curved = [&](WallKind kind, double outer, double inner) {
+    layout.kind = kind;
+    layout.outer_radius = outer;
+    layout.inner_radius = inner;
+    layout.exact = false;
+  };
+  geometry::visit(
+      container, [](const geometry::PeriodicBox&) {}, [](const geometry::Box&) {},
+      [&](const geometry::Cylinder& cylinder) {
+        curved(WallKind::cylinder, cylinder.radius(), 0.0);
+      },
+      [&](const geometry::Annulus& annulus) {
+        curved(WallKind::annulus, annulus.outer_radius(), annulus.inner_radius());
+      },
+      [&](const geometry::SphericalContainer& sphere) {
+        curved(WallKind::sphere, sphere.radius(), 0.0);
+      },
+      // Served through signed_distance alone.
+      [&](const geometry::TriangleMesh&) { curved(WallKind::mesh, 0.0, 0.0); });
   return layout;
 }
 

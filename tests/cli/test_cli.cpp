@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "pebblepack/io/packing_csv.h"
+#include "pebblepack/io/formats/packing_csv.h"
 #include "sandbox.h"
 
 namespace {

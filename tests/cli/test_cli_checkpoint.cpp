@@ -23,7 +23,7 @@
 #include <gtest/gtest.h>
 
 #include "pebblepack/core/random.h"
-#include "pebblepack/io/checkpoint_file.h"
+#include "pebblepack/io/records/checkpoint_file.h"
 #include "sandbox.h"
 
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "pebblepack/io/packing_csv.h"
-#include "pebblepack/io/xyzr_text.h"
+#include "pebblepack/io/formats/packing_csv.h"
+#include "pebblepack/io/formats/xyzr_text.h"
 #include "sandbox.h"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "pebblepack/io/sweep_table.h"
+#include "pebblepack/io/records/sweep_table.h"
 #include "sandbox.h"
 
 namespace {

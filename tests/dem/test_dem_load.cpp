@@ -21,11 +21,11 @@
 #include <fmt/format.h>
 
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/sphere.h"
-#include "pebblepack/io/container_surface.h"
-#include "pebblepack/io/config.h"
-#include "pebblepack/io/lammps_data.h"
-#include "pebblepack/io/liggghts_script.h"
+#include "pebblepack/geometry/spherical_container.h"
+#include "pebblepack/io/formats/container_surface.h"
+#include "pebblepack/io/config/config.h"
+#include "pebblepack/io/formats/lammps_data.h"
+#include "pebblepack/io/formats/liggghts_script.h"
 #include "pebblepack/packing/jodrey_tory.h"
 
 namespace pebblepack {
@@ -233,7 +233,7 @@ TEST(DemLoad, LiggghtsWallsPushASphereThatCrossesThem) {
   if (!liggghts) GTEST_SKIP() << "liggghts not installed (Debian package liggghts)";
   const double r = 1.15e-3;
   const geometry::Cylinder cylinder(7.0e-3, 14.0e-3);
-  const geometry::Sphere sphere(8.0e-3);
+  const geometry::SphericalContainer sphere(8.0e-3);
   struct Case {
     const geometry::Container* container;
     core::Vec3 centre;

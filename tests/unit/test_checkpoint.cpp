@@ -19,7 +19,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/run_control.h"
 
@@ -57,7 +57,7 @@ PackingCase cylinder_binary() {
 }
 
 PackingCase sphere_target() {
-  PackingCase r{std::make_shared<geometry::Sphere>(0.01), std::vector<double>(400, 1.4e-3), {}};
+  PackingCase r{std::make_shared<geometry::SphericalContainer>(0.01), std::vector<double>(400, 1.4e-3), {}};
   r.parameters.contraction_rate = 5e-3;
   r.parameters.target_packing_fraction = 0.5;
   r.parameters.seed = 3;

@@ -1,4 +1,4 @@
-// Tests of the walled containers Box, Cylinder, Annulus and Sphere: volumes, bounding boxes and
+// Tests of the walled containers Box, Cylinder, Annulus and SphericalContainer: volumes, bounding boxes and
 // inradii against closed forms; signed distances and normals at hand-computed points and against
 // a brute-force oracle (the minimum distance to densely sampled wall points); push_inside
 // (clearance exact in floating point, bit-for-bit identity when already clear, the move along
@@ -26,7 +26,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/container.h"
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 
 namespace {
 
@@ -40,7 +40,7 @@ using pebblepack::geometry::Annulus;
 using pebblepack::geometry::Box;
 using pebblepack::geometry::Container;
 using pebblepack::geometry::Cylinder;
-using pebblepack::geometry::Sphere;
+using pebblepack::geometry::SphericalContainer;
 
 constexpr double PI = std::numbers::pi;
 constexpr double INF = std::numeric_limits<double>::infinity();
@@ -109,8 +109,8 @@ std::vector<std::unique_ptr<Container>> all_shapes() {
   shapes.push_back(std::make_unique<Annulus>(1.0, 3.0, 4.0));
   shapes.push_back(std::make_unique<Annulus>(0.3, 0.7, 0.5));
   shapes.push_back(std::make_unique<Annulus>(1.0, 1.3, 2.0, true));
-  shapes.push_back(std::make_unique<Sphere>(2.0));
-  shapes.push_back(std::make_unique<Sphere>(0.3));
+  shapes.push_back(std::make_unique<SphericalContainer>(2.0));
+  shapes.push_back(std::make_unique<SphericalContainer>(0.3));
   return shapes;
 }
 
@@ -507,7 +507,7 @@ TEST(AnnulusContainer, PushInsideMovesRadiallyBothWays) {
 // Sphere
 
 TEST(SphereContainer, VolumeBoundingBoxInradiusAndShape) {
-  const Sphere s(2.0);
+  const SphericalContainer s(2.0);
   EXPECT_EQ(s.shape(), "sphere");
   EXPECT_NEAR(s.volume(), 32.0 / 3.0 * PI, 1e-13);
   EXPECT_EQ(s.bounding_box().lower, (Vec3{-2.0, -2.0, -2.0}));
@@ -518,13 +518,13 @@ TEST(SphereContainer, VolumeBoundingBoxInradiusAndShape) {
 }
 
 TEST(SphereContainer, SignedDistanceAtHandComputedPointsAndSampledWall) {
-  const Sphere s(2.0);
+  const SphericalContainer s(2.0);
   expect_distance(s, {0.0, 0.0, 0.0}, 2.0, {1, 0, 0});  // the centre: +x by convention
   expect_distance(s, {0.6, 0.0, 0.8}, 1.0, {-0.6, 0, -0.8});
   expect_distance(s, {0.0, 3.0, 4.0}, -3.0, {0, -0.6, -0.8});
   expect_distance(s, {0.0, -2.0, 0.0}, 0.0, {0, 1, 0});
 
-  const Sphere small(0.6);
+  const SphericalContainer small(0.6);
   WallSamples wall;
   add_sphere_surface(wall, 0.6, 300, 600);
   auto inside = [](const Vec3& p) { return pebblepack::core::norm2(p) <= 0.36; };
@@ -532,7 +532,7 @@ TEST(SphereContainer, SignedDistanceAtHandComputedPointsAndSampledWall) {
 }
 
 TEST(SphereContainer, PushInsideMovesRadially) {
-  const Sphere s(2.0);
+  const SphericalContainer s(2.0);
   for (const Vec3& p : {Vec3{0.0, 1.9, 0.0}, Vec3{1.2, -1.6, 3.0}}) {
     Vec3 n;
     const double d = s.signed_distance(p, &n);
@@ -664,7 +664,7 @@ TEST(Containers, BadClearanceIsRejected) {
     v.emplace_back("Box", std::make_unique<Box>(Vec3{1.0, 0.6, 0.8}));
     v.emplace_back("Cylinder", std::make_unique<Cylinder>(2.0, 5.0));
     v.emplace_back("Annulus", std::make_unique<Annulus>(1.0, 3.0, 4.0));
-    v.emplace_back("Sphere", std::make_unique<Sphere>(2.0));
+    v.emplace_back("SphericalContainer", std::make_unique<SphericalContainer>(2.0));
     return v;
   }();
   for (const auto& [name, c] : shapes) {
@@ -738,7 +738,7 @@ TEST(Containers, SampleInteriorIsUniformOverTheAdmissibleRegion) {
 
   // Sphere R = 2, clearance 0.5: ball of radius 1.5. A cap of height h has volume
   // pi h^2 (3 s - h) / 3; h = s / 2 gives 5/32 of the ball.
-  const Sphere sphere(2.0);
+  const SphericalContainer sphere(2.0);
   expect_fraction(
       sphere, 0.5, [](const Vec3& p) { return norm(p) < 0.75; }, 0.125, "half radius");
   expect_fraction(
@@ -779,7 +779,7 @@ TEST(Containers, ScaledAndCloneKeepTheShape) {
   const auto annulus = Annulus(1.0, 3.0, 4.0).scaled(2.0);
   EXPECT_EQ(dynamic_cast<const Annulus&>(*annulus).inner_radius(), 2.0);
   EXPECT_EQ(dynamic_cast<const Annulus&>(*annulus).outer_radius(), 6.0);
-  EXPECT_EQ(dynamic_cast<const Sphere&>(*Sphere(2.0).scaled(3.0)).radius(), 6.0);
+  EXPECT_EQ(dynamic_cast<const SphericalContainer&>(*SphericalContainer(2.0).scaled(3.0)).radius(), 6.0);
   EXPECT_EQ(dynamic_cast<const Box&>(*Box({1, 2, 3}).scaled(2.0)).edges(), (Vec3{2, 4, 6}));
 }
 
@@ -795,8 +795,8 @@ TEST(Containers, BadParametersAreRejectedWithTheirNames) {
   expect_invalid([] { Annulus(0.0, 2.0, 1.0); }, {"Annulus", "inner_radius", "> 0", "got 0"});
   expect_invalid([] { Annulus(1.0, INF, 1.0); }, {"Annulus", "outer_radius", "inf"});
   expect_invalid([] { Annulus(1.0, 2.0, -3.0); }, {"Annulus", "height", "-3"});
-  expect_invalid([] { Sphere(0.0); }, {"Sphere", "radius", "got 0"});
-  expect_invalid([] { Sphere(-INF); }, {"Sphere", "radius", "-inf"});
+  expect_invalid([] { SphericalContainer(0.0); }, {"SphericalContainer", "radius", "got 0"});
+  expect_invalid([] { SphericalContainer(-INF); }, {"SphericalContainer", "radius", "-inf"});
   expect_invalid([] { Box({1.0, -2.0, 3.0}); }, {"Box", "edge Ly", "-2"});
   expect_invalid([] { Box({0.0, 2.0, 3.0}, {true, true, true}); }, {"Box", "edge Lx", "0"});
   expect_invalid([] { Box({1.0, 2.0, NaN}); }, {"Box", "edge Lz", "nan"});

@@ -18,9 +18,9 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
-#include "pebblepack/io/stl_reader.h"
+#include "pebblepack/io/formats/stl_reader.h"
 #include "pebblepack/packing/jodrey_tory.h"
 #include "pebblepack/packing/packing.h"
 
@@ -188,7 +188,7 @@ TEST(ContainerPacking, SpheresTooLargeForTheGapAreRefused) {
 
 TEST(ContainerPacking, SphericalContainer) {
   const double R = 8.0;
-  const geometry::Sphere sphere(R);
+  const geometry::SphericalContainer sphere(R);
   const Packing p = pack(sphere, 700, diameter_for(0.6, 700, sphere.volume()), 1e-2);
   expect_valid(p, 4.0 / 3.0 * PI * R * R * R, {false, false, false}, {2 * R, 2 * R, 2 * R},
                [&](const Vec3& c, double r) {

@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "pebblepack/analysis/analysis.h"
-#include "pebblepack/io/config.h"
+#include "pebblepack/io/config/config.h"
 #include "pebblepack/packing/jodrey_tory.h"
 
 namespace pebblepack {

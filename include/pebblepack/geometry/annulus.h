@@ -20,6 +20,7 @@ class Annulus final : public Container {
   double height() const { return height_; }
 
   std::string shape() const override { return "annulus"; }
+  ShapeRef shape_ref() const override { return this; }
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return {false, false, periodic_z_}; }

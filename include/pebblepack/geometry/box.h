@@ -15,6 +15,7 @@ class Box final : public Container {
   const core::Vec3& edges() const { return edges_; }
 
   std::string shape() const override { return "box"; }
+  ShapeRef shape_ref() const override { return this; }
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return periodic_; }

@@ -3,12 +3,27 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
+#include <variant>
 
 #include "pebblepack/core/aabb.h"
 #include "pebblepack/core/random.h"
 #include "pebblepack/core/vec3.h"
 
 namespace pebblepack::geometry {
+
+class PeriodicBox;
+class Box;
+class Cylinder;
+class Annulus;
+class SphericalContainer;
+class TriangleMesh;
+
+/// A container as its concrete shape: the closed set of shapes (docs/design.md, "Adding a
+/// container shape"). Code with per-shape behaviour visits it (geometry::visit below), so the
+/// compiler names every caller that does not handle a shape added here.
+using ShapeRef = std::variant<const PeriodicBox*, const Box*, const Cylinder*, const Annulus*,
+                              const SphericalContainer*, const TriangleMesh*>;
 
 /// A region that spheres are packed into: rigid walls, periodic axes, or both.
 /// The Jodrey-Tory engine talks to containers only through this interface.
@@ -18,6 +33,8 @@ class Container {
 
   /// Short name of the shape as used in config files ("periodic_box", "cylinder", ...).
   virtual std::string shape() const = 0;
+  /// This container as its concrete shape (see geometry::visit).
+  virtual ShapeRef shape_ref() const = 0;
   /// Volume of the region.
   virtual double volume() const = 0;
   /// Smallest axis-aligned box holding the region; for periodic axes, one period.
@@ -47,5 +64,21 @@ class Container {
   /// A copy of this container.
   virtual std::unique_ptr<Container> clone() const = 0;
 };
+
+/// A visitor made of one handler per shape (lambdas taking `const Shape&`).
+template <class... Handlers>
+struct Overloaded : Handlers... {
+  using Handlers::operator()...;
+};
+
+/// Calls the handler among `handlers` that takes `container`'s concrete shape, as
+/// `handler(const Shape&)`, and returns its result. Without a catch-all (`const auto&`) handler,
+/// a shape no handler takes is a compile error: that is the point.
+template <class... Handlers>
+decltype(auto) visit(const Container& container, Handlers&&... handlers) {
+  Overloaded<std::decay_t<Handlers>...> overloaded{std::forward<Handlers>(handlers)...};
+  return std::visit([&](const auto* shape) -> decltype(auto) { return overloaded(*shape); },
+                    container.shape_ref());
+}
 
 }  // namespace pebblepack::geometry

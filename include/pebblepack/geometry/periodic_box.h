@@ -18,6 +18,7 @@ class PeriodicBox final : public Container {
   core::Vec3 minimum_image(const core::Vec3& a, const core::Vec3& b) const;
 
   std::string shape() const override { return "periodic_box"; }
+  ShapeRef shape_ref() const override { return this; }
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return {true, true, true}; }

@@ -42,6 +42,7 @@ class TriangleMesh final : public Container {
   const std::vector<Face>& faces() const { return faces_; }
 
   std::string shape() const override { return "mesh"; }
+  ShapeRef shape_ref() const override { return this; }
   double volume() const override;
   core::Aabb bounding_box() const override;
   std::array<bool, 3> periodic_axes() const override { return {false, false, false}; }

@@ -14,7 +14,7 @@
 #include "pebblepack/core/random.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 
 #include "reference_packing.h"
 
@@ -212,7 +212,7 @@ TEST(BondOrder, Icosahedron) {
     s.centres.push_back({0, 0, 0});
     for (const Vec3& v : icosahedron()) s.centres.push_back(rotate(v, axis, angle));
     s.radii.assign(s.centres.size(), 0.5);
-    const pa::BondOrder order = pa::bond_order(s, pg::Sphere(10.0), nearest(12));
+    const pa::BondOrder order = pa::bond_order(s, pg::SphericalContainer(10.0), nearest(12));
     EXPECT_EQ(order.neighbour_count[0], 12u);
     EXPECT_NEAR(order.q6[0], ICOSAHEDRON.q6, 1e-4);
     EXPECT_NEAR(order.q4[0], ICOSAHEDRON.q4, 1e-4);

@@ -16,7 +16,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 
 #include "reference_packing.h"
 
@@ -180,7 +180,7 @@ TEST(Coordination, WallContactsOfPeriodicAxesAndCurvedContainers) {
   pa::Spheres ball;
   ball.radii = {0.5, 0.5};
   ball.centres = {{0.0, 0.0, 2.5}, {0.0, 0.0, 0.0}};
-  EXPECT_EQ(pa::coordination(ball, pg::Sphere(3.0), {}).wall_contacts,
+  EXPECT_EQ(pa::coordination(ball, pg::SphericalContainer(3.0), {}).wall_contacts,
             (std::vector<std::uint32_t>{1, 0}));
 }
 

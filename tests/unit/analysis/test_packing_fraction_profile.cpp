@@ -18,7 +18,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
 
 // The library is built with OpenMP; the thread count is set through its C entry point.
@@ -172,7 +172,7 @@ TEST(AxialProfile, SingleSphereBinsAreSphericalCapsAndBinVolumesCrossSections) {
 }
 
 TEST(AxialProfile, SphereContainerBinsAreZonesOfTheBall) {
-  const geometry::Sphere ball(1.5);
+  const geometry::SphericalContainer ball(1.5);
   const Spheres s{{{0.2, -0.1, 0.3}}, {0.5}};
   const Profile p = axial_profile(s, ball, ProfileParameters{0.2});
   expect_bins(p, -1.5, 1.5, 0.2);
@@ -310,7 +310,7 @@ TEST(RadialProfile, QuadratureConvergedAtTangentConfigurations) {
 }
 
 TEST(RadialProfile, SphereContainerShellsAreSphereSphereLenses) {
-  const geometry::Sphere ball(2.0);
+  const geometry::SphericalContainer ball(2.0);
   const double r = 0.6;
   const Vec3 c{0.3, -0.5, 0.7};
   const Spheres s{{c}, {r}};
@@ -345,7 +345,7 @@ TEST(Profiles, IntegrateBackToTheGlobalPackingFractionInEveryContainer) {
   const geometry::Cylinder cylinder(1.0, 1.5);
   const geometry::Cylinder tube(1.0, 1.5, true);
   const geometry::Annulus annulus(0.5, 1.2, 1.0);
-  const geometry::Sphere ball(1.0);
+  const geometry::SphericalContainer ball(1.0);
   const geometry::Box box({1.2, 1.0, 0.9});
   const geometry::Box slab({1.0, 1.0, 0.8}, {true, true, false});
   const geometry::PeriodicBox periodic({1.0, 1.1, 0.9});
@@ -399,7 +399,7 @@ TEST(WallDistanceProfile, SingleSphereNearOneWallGivesCaps) {
     EXPECT_NEAR(p.bin_volume[b], inner(p.lower[b]) - inner(p.upper[b]), 1e-12);
   }
   // The same in the sphere container (wall distance R - |x|) against the lens.
-  const geometry::Sphere ball(2.0);
+  const geometry::SphericalContainer ball(2.0);
   const Spheres t{{{0.3, 0.2, -0.9}}, {r}};
   const Profile q = wall_distance_profile(t, ball, ProfileParameters{0.1});
   const Profile radial = radial_profile(t, ball, ProfileParameters{0.1});

@@ -17,7 +17,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 
 #include "reference_packing.h"
 
@@ -97,7 +97,7 @@ TEST(PairCorrelation, ShellInsideFractionAgainstClosedForms) {
   // One flat wall: the cap fraction (1 + h / r) / 2; a sphere container of radius R, centre at
   // distance a: (1 + mu0) / 2 with mu0 = (R^2 - a^2 - r^2) / (2 a r). Both exact to 1/512.
   const pg::Box box({10.0, 10.0, 10.0});
-  const pg::Sphere ball(5.0);
+  const pg::SphericalContainer ball(5.0);
   double worst = 0.0;
   for (double h : {0.5, 1.0, 1.7, 2.5}) {
     for (double r = h + 0.013; r < 4.9; r += 0.0731) {

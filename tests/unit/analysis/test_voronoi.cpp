@@ -12,7 +12,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
 
 namespace pebblepack::analysis {
@@ -175,7 +175,7 @@ TEST(Voronoi, CylinderTotalWithinTheStatedWallError) {
 
 TEST(Voronoi, SphereContainerTotalWithinTheStatedWallError) {
   const double radius = 2.0;
-  const geometry::Sphere sphere(radius);
+  const geometry::SphericalContainer sphere(radius);
   const Spheres s = random_spheres(sphere, 350, 0.2, 30);
   const Voronoi v = voronoi(s, sphere);
   const double tol = VORONOI_WALL_TOLERANCE * mean_diameter(s);

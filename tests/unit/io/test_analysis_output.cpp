@@ -1,6 +1,6 @@
 // The files `write_analysis` writes: their names, headers, rows and analysis.json.
 
-#include "pebblepack/io/analysis_output.h"
+#include "pebblepack/io/records/analysis_output.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

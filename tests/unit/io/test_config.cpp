@@ -1,4 +1,4 @@
-#include "pebblepack/io/config.h"
+#include "pebblepack/io/config/config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
 #include "pebblepack/psd/continuous_distribution.h"
 #include "temp_dir.h"
@@ -332,7 +332,7 @@ TEST(Config, Annulus) {
 
 TEST(Config, Sphere) {
   const PackConfig c = parse(container("shape = \"sphere\"\nradius = 0.5\n"));
-  const auto* sphere = dynamic_cast<const geometry::Sphere*>(c.container.container.get());
+  const auto* sphere = dynamic_cast<const geometry::SphericalContainer*>(c.container.container.get());
   ASSERT_NE(sphere, nullptr);
   EXPECT_EQ(sphere->radius(), 0.5);
 }

@@ -12,10 +12,10 @@
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/sphere.h"
+#include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
-#include "pebblepack/io/container_surface.h"
-#include "pebblepack/io/stl_reader.h"
+#include "pebblepack/io/formats/container_surface.h"
+#include "pebblepack/io/formats/stl_reader.h"
 #include "temp_dir.h"
 
 namespace pebblepack::io {
@@ -80,7 +80,7 @@ TEST(ContainerSurface, AnnulusIsOuterCircumscribedMinusInnerInscribed) {
 
 TEST(ContainerSurface, SphereEnclosesTheSphereClosely) {
   const double r = 0.1;
-  const SurfaceMesh m = container_surface(geometry::Sphere(r), 96);
+  const SurfaceMesh m = container_surface(geometry::SphericalContainer(r), 96);
   expect_closed(m);
   double nearest = 1e300;
   for (const auto& f : m.faces) {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/io/config.h"
+#include "pebblepack/io/config/config.h"
 #include "config_errors.h"
 #include "temp_dir.h"
 

@@ -1,4 +1,4 @@
-#include "pebblepack/io/diameters_file.h"
+#include "pebblepack/io/config/diameters_file.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

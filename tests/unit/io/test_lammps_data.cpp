@@ -10,7 +10,7 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/io/lammps_data.h"
+#include "pebblepack/io/formats/lammps_data.h"
 
 namespace pebblepack::io {
 namespace {

@@ -13,8 +13,8 @@
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/sphere.h"
-#include "pebblepack/io/liggghts_script.h"
+#include "pebblepack/geometry/spherical_container.h"
+#include "pebblepack/io/formats/liggghts_script.h"
 
 namespace pebblepack::io {
 namespace {
@@ -80,10 +80,10 @@ TEST(LiggghtsScript, PeriodicCylinderAnnulusBoxAndMeshWalls) {
   EXPECT_THAT(cube, HasSubstr("boundary p p p\n"));
   EXPECT_THAT(cube, Not(HasSubstr("wall/gran")));
 
-  const std::string sphere = script(geometry::Sphere(0.005));
+  const std::string sphere = script(geometry::SphericalContainer(0.005));
   EXPECT_THAT(sphere, HasSubstr("fix cad all mesh/surface file packing_wall.stl type 1\n"));
   EXPECT_THAT(sphere, HasSubstr("mesh n_meshes 1 meshes cad\n"));
-  EXPECT_TRUE(liggghts_wall_is_mesh(geometry::Sphere(0.005)));
+  EXPECT_TRUE(liggghts_wall_is_mesh(geometry::SphericalContainer(0.005)));
   EXPECT_FALSE(liggghts_wall_is_mesh(geometry::Cylinder(0.005, 0.006)));
 }
 

@@ -1,4 +1,4 @@
-#include "pebblepack/io/packing_csv.h"
+#include "pebblepack/io/formats/packing_csv.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Tests of the sieve table reader (io/sieve_table.h): header columns, percentages, comments,
 // and a line-numbered error for every rule.
 
-#include "pebblepack/io/sieve_table.h"
+#include "pebblepack/io/config/sieve_table.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

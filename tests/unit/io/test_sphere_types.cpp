@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "pebblepack/grid/size_class.h"
-#include "pebblepack/io/sphere_types.h"
+#include "pebblepack/io/formats/sphere_types.h"
 
 namespace pebblepack::io {
 namespace {

@@ -3,7 +3,7 @@
 // file (empty, truncated, garbage, lying header, syntax error, non-finite number, open mesh) gives
 // one clear error naming the file and the defect.
 
-#include "pebblepack/io/stl_reader.h"
+#include "pebblepack/io/formats/stl_reader.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

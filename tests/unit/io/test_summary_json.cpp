@@ -1,4 +1,4 @@
-#include "pebblepack/io/summary_json.h"
+#include "pebblepack/io/records/summary_json.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

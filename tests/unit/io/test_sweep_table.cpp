@@ -1,7 +1,7 @@
 // Tests of the sweep table (io/sweep_table.h): sample seeds, CSV round trip and errors, the
 // statistics of phi against a hand computation, sweep.json.
 
-#include "pebblepack/io/sweep_table.h"
+#include "pebblepack/io/records/sweep_table.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/io/container_surface.h"
-#include "pebblepack/io/vtk_polydata.h"
+#include "pebblepack/io/formats/container_surface.h"
+#include "pebblepack/io/formats/vtk_polydata.h"
 
 namespace pebblepack::io {
 namespace {

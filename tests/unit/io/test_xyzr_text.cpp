@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "pebblepack/io/packing_csv.h"
-#include "pebblepack/io/xyzr_text.h"
+#include "pebblepack/io/formats/packing_csv.h"
+#include "pebblepack/io/formats/xyzr_text.h"
 #include "pebblepack/packing/packing.h"
 #include "temp_dir.h"
 
