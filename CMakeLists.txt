@@ -41,6 +41,7 @@ add_library(pebblepack
   src/geometry/periodic_box.cpp
   src/geometry/box.cpp
   src/geometry/cylinder.cpp
+  src/geometry/conical_cylinder.cpp
   src/geometry/annulus.cpp
   src/geometry/spherical_container.cpp
   src/geometry/triangle_bvh.cpp
@@ -56,7 +57,15 @@ add_library(pebblepack
   src/packing/block_minimum.cpp
   src/packing/jodrey_tory_parameters.cpp
   src/packing/packing.cpp
+  # The engine (src/packing/engine_state.h): the iterations in jodrey_tory.cpp, the cold parts
+  # beside it.
   src/packing/jodrey_tory.cpp
+  src/packing/jodrey_tory_setup.cpp
+  src/packing/jodrey_tory_restore.cpp
+  src/packing/jodrey_tory_finish.cpp
+  src/packing/jodrey_tory_self_check.cpp
+  src/packing/contraction_schedule.cpp
+  src/packing/neighbour_index.cpp
   src/packing/run_control.cpp
   src/packing/overlap_check.cpp
 )
@@ -91,6 +100,7 @@ add_library(pebblepack_analysis
   src/analysis/shapes/annulus_profiles.cpp
   src/analysis/shapes/spherical_container_profiles.cpp
   src/analysis/shapes/triangle_mesh_profiles.cpp
+  src/analysis/shapes/conical_cylinder_profiles.cpp
   src/analysis/coordination.cpp
   src/analysis/pair_correlation.cpp
   src/analysis/bond_order.cpp
@@ -107,6 +117,7 @@ endif()
 add_library(pebblepack_io
   src/io/atomic_file.cpp
   # config/: the TOML config and the inputs it names
+  src/io/config/config_keys.cpp
   src/io/config/config.cpp
   src/io/config/container_config.cpp
   src/io/config/particles_config.cpp

@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <new>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -180,6 +181,13 @@ std::string describe(const io::ContainerConfig& config) {
       },
       [&](const geometry::TriangleMesh& mesh) {
         return fmt::format("the mesh '{}' (volume {:.6g})", config.file.string(), mesh.volume());
+      },
+      [](const geometry::ConicalCylinder& vessel) {
+        return fmt::format(
+            "a cylinder with a conical bottom R = {:.6g}, H = {:.6g}, cone half-angle {:.6g} deg, "
+            "outlet radius {:.6g}",
+            vessel.radius(), vessel.height(), vessel.cone_half_angle() * 180.0 / std::numbers::pi,
+            vessel.outlet_radius());
       });
 }
 

@@ -19,13 +19,14 @@ import math as _math
 import os as _os
 
 __all__ = ["pack", "read", "sweep", "Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus",
-           "Sphere", "to_toml", "SizeDistribution", "Mono", "Binary", "Discrete", "Uniform",
+           "Sphere", "ConicalCylinder", "to_toml", "SizeDistribution", "Mono", "Binary", "Discrete", "Uniform",
            "Normal", "Lognormal", "Sieve", "FromFile"]
 
 from .distributions import (SizeDistribution, Mono, Binary, Discrete, Uniform, Normal,  # noqa: E402
                             Lognormal, Sieve, FromFile)
 
-_CORE_NAMES = ("Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus", "Sphere")
+_CORE_NAMES = ("Packing", "Container", "PeriodicBox", "Box", "Cylinder", "Annulus", "Sphere",
+               "ConicalCylinder")
 
 
 def _load_core():
@@ -88,7 +89,7 @@ def to_toml(config):
 
 def container_section(container):
     """The ``[container]`` keys (a dict) of a container object (PeriodicBox, Box, Cylinder,
-    Annulus, Sphere); a dict is returned as it is. Meshes are given by their keys
+    Annulus, Sphere, ConicalCylinder); a dict is returned as it is. Meshes are given by their keys
     (``{"shape": "mesh", "file": ..., "scale": ...}``)."""
     if isinstance(container, dict):
         return container
@@ -107,6 +108,10 @@ def container_section(container):
                 "periodic": periodic}
     if shape == "sphere":
         return {"shape": "sphere", "radius": container.radius}
+    if shape == "conical_cylinder":
+        return {"shape": "conical_cylinder", "radius": container.radius,
+                "height": container.height, "cone_half_angle": container.cone_half_angle,
+                "outlet_radius": container.outlet_radius}
     raise ValueError(f"config container: a {shape} container object cannot be written as keys; "
                      "give its [container] keys as a dict")
 

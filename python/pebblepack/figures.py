@@ -173,6 +173,7 @@ def load_analysis(directory):
             "cylinder": ("radius", "height"),
             "annulus": ("inner_radius", "outer_radius", "height"),
             "sphere": ("radius",),
+            "conical_cylinder": ("radius", "height", "cone_half_angle", "cone_height"),
         }.get(shape, ())
         for key in keys:
             _number(analysis, path, "container", key, required=True, positive=True)
@@ -228,6 +229,8 @@ def _box_edges(container):
 
 def _height(container):
     """Height of the container along z, or None (sphere: None, the centre plane is z = 0)."""
+    if container.get("shape") == "conical_cylinder":
+        return float(container["height"]) + float(container["cone_height"])
     if "height" in container:
         return float(container["height"])
     edges = _box_edges(container)
@@ -334,10 +337,11 @@ def plot_radial_profile(data, analysis):
     container = _container(analysis)
     shape = container.get("shape")
     r = data["centre"]
-    if shape in ("cylinder", "sphere"):
+    if shape in ("cylinder", "sphere", "conical_cylinder"):
         x = (float(container["radius"]) - r) / d
         xlabel = "distance from the wall (R − r) / d"
-        where = {"cylinder": "cylinder wall", "sphere": "spherical wall"}[shape]
+        where = {"cylinder": "cylinder wall", "sphere": "spherical wall",
+                 "conical_cylinder": "side wall"}[shape]
     elif shape == "annulus":
         x = (float(container["outer_radius"]) - r) / d
         xlabel = "distance from the outer wall (R_out − r) / d"
@@ -504,6 +508,15 @@ def _outline(axes, container, lengths, z):
         if shape == "annulus":
             axes.add_patch(Circle((0, 0), lengths(float(container["inner_radius"])), **style))
         extent = (-outer, outer, -outer, outer)
+    elif shape == "conical_cylinder":
+        outer = float(container["radius"])
+        cut = outer
+        if z is not None:  # the cone's cut below the cone height
+            cone = float(container["cone_height"])
+            outlet = float(container.get("outlet_radius", 0.0))
+            cut = min(outer, outlet + max(z, 0.0) * (outer - outlet) / cone)
+        axes.add_patch(Circle((0, 0), lengths(cut), **style))
+        extent = (-outer, outer, -outer, outer)
     elif shape == "sphere" and z is not None:
         radius = float(container["radius"])
         if abs(z) < radius:
@@ -573,7 +586,7 @@ def plot_projection_r_theta(data, analysis):
     axes.scatter(r * np.cos(theta), r * np.sin(theta), s=size, color="C0", linewidths=0,
                  rasterized=False)
     shape = container.get("shape")
-    if shape in ("cylinder", "annulus"):
+    if shape in ("cylinder", "annulus", "conical_cylinder"):
         _outline(axes, container, lengths, None)
     if r.size == 0:
         _no_data(axes)
@@ -611,6 +624,17 @@ def plot_projection_r_z(data, analysis):
                 axes.axhline(z_end, **wall)
         pad = 0.02 * height
         axes.set_ylim(-pad, height + pad)
+    elif shape == "conical_cylinder":
+        outer = float(container["radius"])
+        outlet = float(container.get("outlet_radius", 0.0))
+        cone = float(container["cone_height"])
+        top = cone + float(container["height"])
+        # The vessel's meridian: outlet plate, cone, side wall, lid.
+        axes.plot(lengths(np.array([0.0, outlet, outer, outer, 0.0])),
+                  lengths(np.array([0.0, 0.0, cone, top, top])), **wall)
+        axes.set_xlim(left=0.0, right=lengths(outer) * 1.02)
+        pad = 0.02 * lengths(top)
+        axes.set_ylim(-pad, lengths(top) + pad)
     elif r.size:
         axes.set_xlim(left=0.0)
     if r.size == 0:

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -20,11 +21,7 @@
 
 #include "pebblepack/analysis/analysis.h"
 #include "pebblepack/core/progress.h"
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/spherical_container.h"
+#include "pebblepack/geometry/shapes.h"
 #include "pebblepack/io/atomic_file.h"
 #include "pebblepack/io/config/config.h"
 #include "pebblepack/io/formats/export_formats.h"
@@ -483,6 +480,41 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("radius", &geometry::SphericalContainer::radius, "Radius.")
       .def("__repr__", [](const geometry::SphericalContainer& s) {
         return py::str("Sphere(radius={})").format(s.radius());
+      });
+
+  py::class_<geometry::ConicalCylinder, geometry::Container,
+             std::shared_ptr<geometry::ConicalCylinder>>(
+      m, "ConicalCylinder",
+      "A cylinder with a conical bottom (a pebble-bed reactor vessel with its discharge cone): "
+      "the cone widens from the outlet at z = 0 to the cylinder's radius, the cylinder of "
+      "height `height` sits on it.")
+      .def(py::init([](double radius, double height, double cone_half_angle,
+                       double outlet_radius) {
+             return std::make_shared<geometry::ConicalCylinder>(
+                 radius, height, cone_half_angle * std::numbers::pi / 180.0, outlet_radius);
+           }),
+           py::arg("radius"), py::arg("height"), py::arg("cone_half_angle"),
+           py::arg("outlet_radius"),
+           "ConicalCylinder(radius, height, cone_half_angle, outlet_radius): the angle between "
+           "the cone and the axis in degrees, as in the config.")
+      .def_property_readonly("radius", &geometry::ConicalCylinder::radius, "Radius R.")
+      .def_property_readonly("height", &geometry::ConicalCylinder::height,
+                             "Height of the cylindrical part.")
+      .def_property_readonly(
+          "cone_half_angle",
+          [](const geometry::ConicalCylinder& v) {
+            return v.cone_half_angle() * 180.0 / std::numbers::pi;
+          },
+          "Angle between the cone and the axis, degrees.")
+      .def_property_readonly("outlet_radius", &geometry::ConicalCylinder::outlet_radius,
+                             "Radius of the outlet at z = 0.")
+      .def_property_readonly("cone_height", &geometry::ConicalCylinder::cone_height,
+                             "Height of the cone.")
+      .def("__repr__", [](const geometry::ConicalCylinder& v) {
+        return py::str("ConicalCylinder(radius={}, height={}, cone_half_angle={}, "
+                       "outlet_radius={})")
+            .format(v.radius(), v.height(), v.cone_half_angle() * 180.0 / std::numbers::pi,
+                    v.outlet_radius());
       });
 
   py::class_<PyPacking>(m, "Packing",

@@ -314,3 +314,42 @@ def test_run_limits_stop_the_run_with_an_overlap_free_packing():
     finished = pebblepack.pack(PERIODIC)
     assert finished.summary["status"] == "converged"
     assert finished.summary["iterations"] > 700
+
+
+@needs_cli
+def test_sweep_gives_the_table_of_the_cli(tmp_path):
+    """pebblepack.sweep runs the CLI's sweep runner: the same rows (seeds, phi, iterations)."""
+    config = write_config(tmp_path, {**PERIODIC, "output": {"directory": str(tmp_path / "o")}})
+    vary = {"jodrey_tory.contraction_rate": [1e-2, 5e-3]}
+    table = pebblepack.sweep(config, vary, samples=2, output=tmp_path / "py", threads=2)
+    assert table["status"] == "completed"
+    assert len(table["rows"]) == 4 and len(table["points"]) == 2
+    result = run_cli("sweep", config, "--vary", "jodrey_tory.contraction_rate=1e-2,5e-3",
+                     "--samples", "2", "-o", tmp_path / "cli", "--threads", "2", "--quiet")
+    assert result.returncode == 0, result.stderr
+    with open(tmp_path / "cli" / "sweep.csv", encoding="utf-8") as f:
+        import csv
+        cli_rows = list(csv.DictReader(f))
+    for ours, theirs in zip(table["rows"], cli_rows):
+        for key in ("sample", "seed", "N", "phi", "iterations", "status"):
+            assert ours[key] == theirs[key], key
+    # Running it again runs nothing and gives the same table.
+    again = pebblepack.sweep(config, vary, samples=2, output=tmp_path / "py", threads=2)
+    assert again["rows"] == table["rows"]
+    with pytest.raises(ValueError, match="jodrey_tory.seed cannot be varied"):
+        pebblepack.sweep(config, {"jodrey_tory.seed": [1, 2]}, output=tmp_path / "bad")
+
+
+def test_conical_cylinder_packs_and_gives_its_keys(tmp_path):
+    vessel = pebblepack.ConicalCylinder(8e-3, 6e-3, cone_half_angle=30.0, outlet_radius=2e-3)
+    assert vessel.shape == "conical_cylinder"
+    assert vessel.cone_half_angle == pytest.approx(30.0)
+    assert vessel.cone_height == pytest.approx(6e-3 * 3 ** 0.5)
+    packing = pebblepack.pack({"container": vessel,
+                               "particles": {"diameter": 1.5e-3, "packing_fraction": 0.55},
+                               "jodrey_tory": {"target_packing_fraction": 0.55}})
+    assert packing.packing_fraction == pytest.approx(0.55, rel=1e-12)
+    assert packing.summary["inputs"]["container"]["cone_half_angle"] == pytest.approx(30.0)
+    # Every centre at least its radius from the walls (the container's own signed distance).
+    for centre, r in zip(packing.positions, packing.radii):
+        assert vessel.signed_distance(centre) >= r * (1 - 1e-12)

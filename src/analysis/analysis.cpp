@@ -92,10 +92,9 @@ Analysis analyze(const Spheres& spheres, const geometry::Container& container,
   a.sphere_count = spheres.centres.size();
   a.mean_diameter = mean_diameter(spheres);
   a.packing_fraction = packing_fraction(spheres, container);
-  const std::string shape = container.shape();
   const bool walls = !fully_periodic(container);
 
-  if (shape == "cylinder" || shape == "annulus" || shape == "sphere") {
+  if (has_radial_profile(container)) {
     a.radial_profile = radial_profile(spheres, container, parameters.profiles);
   }
   a.axial_profile = axial_profile(spheres, container, parameters.profiles);

@@ -16,8 +16,8 @@ namespace {
 /// Number of walls of `container` that a sphere of `radius` at `centre` touches: walls whose gap
 /// to the sphere's surface is below `shell` * radius. Each plane of a box, the curved wall and
 /// each end plate of a cylinder, the inner and outer wall and each end plate of an annulus count
-/// separately; a sphere container has one wall; any other container (a mesh) is one wall, the
-/// one signed_distance reports.
+/// separately; a sphere container has one wall; a conical-bottom cylinder has four (outlet plate,
+/// cone, side, lid); a mesh is one wall, the one signed_distance reports.
 std::uint32_t walls_touched(const geometry::Container& container, const core::Vec3& centre,
                             double radius, double shell) {
   const double reach = radius * (1.0 + shell);  // centre-to-wall distance below which it touches
@@ -53,7 +53,10 @@ std::uint32_t walls_touched(const geometry::Container& container, const core::Ve
       [&](const geometry::SphericalContainer& sphere) {
         touch(sphere.radius() - core::norm(centre));
       },
-      [&](const geometry::TriangleMesh& mesh) { touch(mesh.signed_distance(centre, nullptr)); });
+      [&](const geometry::TriangleMesh& mesh) { touch(mesh.signed_distance(centre, nullptr)); },
+      [&](const geometry::ConicalCylinder& vessel) {
+        for (const double d : vessel.wall_distances(centre)) touch(d);
+      });
   return count;
 }
 

@@ -43,13 +43,24 @@ double packing_fraction(const Spheres& spheres, const geometry::Container& conta
   return volume / container.volume();
 }
 
+bool has_radial_profile(const geometry::Container& container) {
+  return geometry::visit(
+      container, [](const geometry::PeriodicBox&) { return false; },
+      [](const geometry::Box&) { return false; }, [](const geometry::Cylinder&) { return true; },
+      [](const geometry::Annulus&) { return true; },
+      [](const geometry::SphericalContainer&) { return true; },
+      [](const geometry::TriangleMesh&) { return false; },
+      [](const geometry::ConicalCylinder&) { return true; });
+}
+
 Profile radial_profile(const Spheres& spheres, const geometry::Container& container,
                        const ProfileParameters& parameters) {
   const char* who = "radial_profile";
   const double width = checked_bin_width(spheres, parameters, who);
   const auto no_axis = [&](const auto&) -> Profile {
     throw std::invalid_argument(
-        "radial_profile: container must be a cylinder, an annulus or a sphere (got '" +
+        "radial_profile: container must be a cylinder, an annulus, a sphere or a conical "
+        "cylinder (got '" +
         container.shape() + "')");
   };
   return geometry::visit(
@@ -60,7 +71,8 @@ Profile radial_profile(const Spheres& spheres, const geometry::Container& contai
       [&](const geometry::SphericalContainer& s) {
         return radial_profile_of(s, spheres, width, who);
       },
-      [&](const geometry::TriangleMesh& mesh) { return no_axis(mesh); });
+      [&](const geometry::TriangleMesh& mesh) { return no_axis(mesh); },
+      [&](const geometry::ConicalCylinder& v) { return radial_profile_of(v, spheres, width, who); });
 }
 
 Profile axial_profile(const Spheres& spheres, const geometry::Container& container,

@@ -77,7 +77,8 @@ class RayCutter {
           kind_ = Kind::sphere;
           outer_ = sphere.radius();
         },
-        [&](const geometry::TriangleMesh&) { kind_ = Kind::other; });
+        [&](const geometry::TriangleMesh&) { kind_ = Kind::other; },
+        [&](const geometry::ConicalCylinder&) { kind_ = Kind::other; });
   }
 
   /// Whether the shape has a closed form.

@@ -113,7 +113,8 @@ class OuterSphereWall final : public CellCutter<OuterSphereWall> {
   double radius_;
 };
 
-// A triangle-mesh wall: each cell is cut by the tangent plane at the surface point nearest to
+// A triangle-mesh wall (or any wall known by its signed distance only, as the conical-bottom
+// cylinder's): each cell is cut by the tangent plane at the surface point nearest to
 // its particle (from the container's signed distance and inward normal); refine_outer_wall then
 // cuts by the tangent planes at the nearest surface points of the cell's outside vertices.
 class MeshWall final : public CellCutter<MeshWall> {
@@ -167,7 +168,8 @@ Layout layout_of(const geometry::Container& container) {
         curved(WallKind::sphere, sphere.radius(), 0.0);
       },
       // Served through signed_distance alone.
-      [&](const geometry::TriangleMesh&) { curved(WallKind::mesh, 0.0, 0.0); });
+      [&](const geometry::TriangleMesh&) { curved(WallKind::mesh, 0.0, 0.0); },
+      [&](const geometry::ConicalCylinder&) { curved(WallKind::mesh, 0.0, 0.0); });
   return layout;
 }
 

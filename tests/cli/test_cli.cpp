@@ -780,6 +780,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Example{"xray_cylinder", "target reached"},
                       Example{"annulus", "target reached"}, Example{"slab", "converged"},
                       Example{"sphere", "target reached"},
+                      Example{"conical_cylinder", "target reached"},
                       Example{"stl_cylinder", "target reached", false},
                       Example{"stl_l_prism", "target reached", false},
                       Example{"periodic_mono", "converged"},

@@ -9,10 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -20,6 +22,7 @@
 
 #include <fmt/format.h>
 
+#include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/io/formats/container_surface.h"
@@ -228,12 +231,22 @@ TEST(DemLoad, LiggghtsKeepsAPackingAtRestAndMovesAnOverlappingOne) {
 TEST(DemLoad, LiggghtsWallsPushASphereThatCrossesThem) {
   // The walls are there: a single sphere crossing the wall by 10 % of its radius is pushed
   // back (kinetic energy far above the limit); one 10 % inside it stays at rest. The
-  // cylinder's primitive walls (side and both ends) and the sphere container's mesh wall.
+  // cylinder's primitive walls (side and both ends), the sphere container's mesh wall and the
+  // conical-bottom cylinder's (cone and lid).
   const auto liggghts = find_program("liggghts");
   if (!liggghts) GTEST_SKIP() << "liggghts not installed (Debian package liggghts)";
   const double r = 1.15e-3;
   const geometry::Cylinder cylinder(7.0e-3, 14.0e-3);
   const geometry::SphericalContainer sphere(8.0e-3);
+  // The conical-bottom cylinder's mesh wall: a sphere `s` inside the cone's surface at mid-cone,
+  // along its inward normal (-cos(alpha), sin(alpha)) in the (rho, z) plane.
+  const double alpha = 30.0 * std::numbers::pi / 180.0;
+  const geometry::ConicalCylinder vessel(7.0e-3, 7.0e-3, alpha, 2.0e-3);
+  const auto on_cone = [&](double s) {
+    const double z = 0.5 * vessel.cone_height();
+    const double rho = 2.0e-3 + z * std::tan(alpha);
+    return core::Vec3{rho - s * std::cos(alpha), 0.0, z + s * std::sin(alpha)};
+  };
   struct Case {
     const geometry::Container* container;
     core::Vec3 centre;
@@ -246,6 +259,9 @@ TEST(DemLoad, LiggghtsWallsPushASphereThatCrossesThem) {
       {&cylinder, {0.0, 0.0, 14.0e-3 - 0.9 * r}, true},
       {&sphere, {0.0, 8.0e-3 - 0.9 * r, 0.0}, true},
       {&sphere, {0.0, 0.0, -(8.0e-3 - 1.1 * r)}, false},
+      {&vessel, on_cone(0.9 * r), true},
+      {&vessel, on_cone(1.1 * r), false},
+      {&vessel, {0.0, 0.0, vessel.total_height() - 0.9 * r}, true},
   };
   for (const Case& c : cases) {
     TempDir dir;

@@ -4,7 +4,7 @@ pebblepack_add_test(test_psd
           test_sieve_distribution.cpp test_distribution_summary.cpp
   LIBS GTest::gmock)
 pebblepack_add_test(test_grid SOURCES test_cell_grid.cpp)
-pebblepack_add_test(test_containers SOURCES test_containers.cpp)
+pebblepack_add_test(test_containers SOURCES test_containers.cpp test_conical_cylinder.cpp)
 pebblepack_add_test(test_triangle_mesh SOURCES test_triangle_mesh.cpp)
 pebblepack_add_test(test_packing SOURCES test_indexed_heap.cpp test_jodrey_tory_step.cpp
                     test_overlap_check.cpp test_reference_grid.cpp test_block_minimum.cpp)
@@ -26,6 +26,12 @@ add_executable(test_debug_self_check test_debug_self_check.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_parameters.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/packing.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_setup.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_restore.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_finish.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_self_check.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/contraction_schedule.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/neighbour_index.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/run_control.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/overlap_check.cpp)
 target_include_directories(test_debug_self_check PRIVATE ${PROJECT_SOURCE_DIR}/include ${PCG_INCLUDE_DIR})

@@ -62,6 +62,24 @@ TEST(DebugSelfCheck, WideSizeRatioRunsPassTheSelfCheck) {
   EXPECT_GT(wide.run().iterations, 0u);
 }
 
+TEST(DebugSelfCheck, WideSizeRatioWithEqualMovesPassesTheSelfCheck) {
+  // Size ratio 10 in a walled unit cube, move exponent 0 (a pair's two spheres move alike): the
+  // small spheres start deeply overlapped. A brute-force oracle that subtracted absolute
+  // coordinates in double precision (each rounded at 1.5 to 2.5 edges from the walled frame's
+  // origin) was off by 2.1e-12 (seed 4) and 4e-11 (seed 10) relative within the first hundred
+  // iterations, above the self-check's 1e-12; the oracle takes the engine's integer position
+  // differences now.
+  JodreyToryParameters parameters;
+  parameters.move_exponent = 0;
+  const pebblepack::geometry::Box cube({1.0, 1.0, 1.0});
+  for (const std::uint64_t seed : {4, 10}) {
+    parameters.seed = seed;
+    JodreyTory wide(cube, pebblepack::psd::binary_diameters(500, 1.0, 0.1, 0.9), parameters);
+    EXPECT_TRUE(wide.step(300));
+    EXPECT_EQ(wide.iterations(), 300u);
+  }
+}
+
 TEST(DebugSelfCheck, ContinuousSizesPassTheSelfCheck) {
   // Diameters spread over a factor 8: size classes whose spheres differ in size, so rebuilds
   // apply each candidate's own cutoff (one-size classes skip that pass).

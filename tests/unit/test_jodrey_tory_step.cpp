@@ -1,4 +1,4 @@
-// Tests of single Jodrey-Tory iterations (DESIGN.md section 1) on small systems in the unit
+// Tests of single Jodrey-Tory iterations (docs/design.md §1) on small systems in the unit
 // periodic box with explicit start centres: the worst pair against a brute-force argmin of
 // Eq. 2, the move split of Eq. 3, the contraction of Eq. 1, the start radius, the tracked
 // minimum against brute force over whole runs, and independence of the result from the Verlet

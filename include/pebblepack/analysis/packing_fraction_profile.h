@@ -33,8 +33,12 @@ struct ProfileParameters {
 /// Global packing fraction: total sphere volume / container volume.
 double packing_fraction(const Spheres& spheres, const geometry::Container& container);
 
-/// Radial profile: cylinder and annulus (distance from the z axis), sphere container (distance
-/// from its centre). Throws std::invalid_argument for other shapes.
+/// Whether `container` has a radial profile: a cylinder, an annulus or a conical-bottom cylinder
+/// (about the z axis), a sphere container (about its centre).
+bool has_radial_profile(const geometry::Container& container);
+
+/// Radial profile: cylinder, annulus and conical-bottom cylinder (distance from the z axis),
+/// sphere container (distance from its centre). Throws std::invalid_argument for other shapes.
 Profile radial_profile(const Spheres& spheres, const geometry::Container& container,
                        const ProfileParameters& parameters);
 

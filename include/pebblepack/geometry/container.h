@@ -18,12 +18,14 @@ class Cylinder;
 class Annulus;
 class SphericalContainer;
 class TriangleMesh;
+class ConicalCylinder;
 
 /// A container as its concrete shape: the closed set of shapes (docs/design.md, "Adding a
 /// container shape"). Code with per-shape behaviour visits it (geometry::visit below), so the
 /// compiler names every caller that does not handle a shape added here.
 using ShapeRef = std::variant<const PeriodicBox*, const Box*, const Cylinder*, const Annulus*,
-                              const SphericalContainer*, const TriangleMesh*>;
+                              const SphericalContainer*, const TriangleMesh*,
+                              const ConicalCylinder*>;
 
 /// A region that spheres are packed into: rigid walls, periodic axes, or both.
 /// The Jodrey-Tory engine talks to containers only through this interface.

@@ -4,6 +4,7 @@
 
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/container.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"

@@ -7,7 +7,7 @@
 namespace pebblepack::packing {
 
 /// A 4-ary min-heap over the items 0 .. N-1, each with a key that may move both ways in
-/// O(log N) (DESIGN.md section 4). Nodes hold a copy of the key beside the item so a sift reads
+/// O(log N) (docs/design.md §5). Nodes hold a copy of the key beside the item so a sift reads
 /// one cache line per level.
 class IndexedHeap {
  public:

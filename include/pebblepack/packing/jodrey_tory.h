@@ -17,7 +17,7 @@ namespace pebblepack::packing {
 class JodreyToryState;
 
 /// The Jodrey-Tory random close packing algorithm for polydisperse spheres (Jodrey & Tory 1985,
-/// extended by Gan, Kamlah & Reimann 2010; DESIGN.md section 1).
+/// extended by Gan, Kamlah & Reimann 2010; docs/design.md §1).
 ///
 /// A periodic box (Container::scales_with_packing) is dimensionless: it is used at the aspect
 /// ratio given and the final packing is scaled so that the spheres have the requested diameters.
@@ -55,7 +55,7 @@ class JodreyTory {
   /// `observer`, if given, receives progress reports.
   Packing run(core::ProgressObserver* observer = nullptr);
 
-  /// One iteration (steps 1-6 of DESIGN.md section 1); returns false once finished.
+  /// One iteration (steps 1-6 of docs/design.md §1); returns false once finished.
   bool step();
   /// Up to `count` iterations, fewer if the run finishes first; returns false once finished.
   /// The same iterations as `count` calls of step(), without a call per iteration.

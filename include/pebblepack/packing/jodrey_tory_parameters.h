@@ -4,7 +4,7 @@
 
 namespace pebblepack::packing {
 
-/// Parameters of the Jodrey-Tory algorithm (DESIGN.md section 1).
+/// Parameters of the Jodrey-Tory algorithm (docs/design.md §1).
 struct JodreyToryParameters {
   double contraction_rate = 1e-3;  ///< delta of Eq. 1, in (0, 1)
   int move_exponent = 1;           ///< n of Eq. 3, one of 0, 1, 2, 3
@@ -12,7 +12,7 @@ struct JodreyToryParameters {
   /// Verlet-list skin as a fraction of the mean start diameter, in (0, 2]: a tuning knob of the
   /// neighbour search that changes speed and memory, never the packing.
   double verlet_skin = 0.3;
-  /// phi* of the target packing fraction mode (DESIGN.md section 1), in (0, 1); 0 turns it off.
+  /// phi* of the target packing fraction mode (docs/design.md §1), in (0, 1); 0 turns it off.
   /// r~_out is never contracted below the r~* that gives phi*, and the run ends once r~_in >= r~*.
   double target_packing_fraction = 0.0;
 

@@ -25,14 +25,18 @@ VolumeBelow volume_below(const geometry::Cylinder& cylinder, double z0);
 VolumeBelow volume_below(const geometry::Annulus& annulus, double z0);
 VolumeBelow volume_below(const geometry::SphericalContainer& sphere, double z0);
 VolumeBelow volume_below(const geometry::TriangleMesh& mesh, double z0);
+VolumeBelow volume_below(const geometry::ConicalCylinder& vessel, double z0);
 
 /// The radial profile of the spheres, in bins of `width` (`who` names the caller in messages):
-/// distance from the axis of a cylinder or an annulus, from the centre of a sphere container.
+/// distance from the axis of a cylinder, an annulus or a conical-bottom cylinder, from the
+/// centre of a sphere container.
 Profile radial_profile_of(const geometry::Cylinder& cylinder, const Spheres& spheres,
                           double width, const char* who);
 Profile radial_profile_of(const geometry::Annulus& annulus, const Spheres& spheres, double width,
                           const char* who);
 Profile radial_profile_of(const geometry::SphericalContainer& sphere, const Spheres& spheres,
+                          double width, const char* who);
+Profile radial_profile_of(const geometry::ConicalCylinder& vessel, const Spheres& spheres,
                           double width, const char* who);
 
 /// The radial profile between the cylinders of radii `inner` and `outer` over `height`, each
@@ -66,6 +70,9 @@ WallDistanceModel wall_distance_model(const geometry::Cylinder& cylinder, const 
 WallDistanceModel wall_distance_model(const geometry::Annulus& annulus, const Spheres& spheres,
                                       const Profile& profile, double width);
 WallDistanceModel wall_distance_model(const geometry::SphericalContainer& sphere,
+                                      const Spheres& spheres, const Profile& profile,
+                                      double width);
+WallDistanceModel wall_distance_model(const geometry::ConicalCylinder& vessel,
                                       const Spheres& spheres, const Profile& profile,
                                       double width);
 

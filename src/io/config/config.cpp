@@ -23,86 +23,22 @@ namespace fs = std::filesystem;
 
 namespace detail {
 
-// ---------------------------------------------------------------------------------------------
-// The schema: every section and key a pack config may hold. Reserved keys are canonical names
-// of DESIGN.md section 2 that this version does not accept yet; they get a specific message
-// instead of "unknown key", and take part in did-you-mean suggestions.
-
-const std::vector<SectionSpec>& schema() {
-  static const std::vector<SectionSpec> sections = {
-      {"container",
-       {{"shape", ""},
-        {"radius", ""},
-        {"height", ""},
-        {"inner_radius", ""},
-        {"outer_radius", ""},
-        {"size", ""},
-        {"periodic", ""},
-        {"file", ""},
-        {"scale", ""}}},
-      {"particles",
-       {{"count", ""},
-        {"diameter", ""},
-        {"distribution", ""},
-        {"diameters", ""},
-        {"volume_fractions", ""},
-        {"number_fractions", ""},
-        {"size_ratio", ""},
-        {"large_volume_fraction", ""},
-        {"min_diameter", ""},
-        {"max_diameter", ""},
-        {"mean_diameter", ""},
-        {"std_diameter", ""},
-        {"sieve_file", ""},
-        {"diameters_file", ""},
-        {"packing_fraction", ""}}},
-      {"jodrey_tory",
-       {{"contraction_rate", ""},
-        {"move_exponent", ""},
-        {"seed", ""},
-        {"target_packing_fraction", ""},
-        {"max_iterations", ""},
-        {"max_seconds", ""}}},
-      {"analysis",
-       {{"enabled", ""},
-        {"figures", ""},
-        {"bin_width", ""},
-        {"contact_shell", ""},
-        {"interior_wall_distance", ""},
-        {"pair_correlation_max_distance", ""},
-        {"pair_correlation_bin_width", ""},
-        {"bond_order_neighbours", ""},
-        {"bond_order_cutoff", ""},
-        {"bond_order_nearest", ""},
-        {"voronoi", ""},
-        {"section_heights", ""},
-        {"q6_bin_width", ""},
-        {"local_packing_fraction_bin_width", ""}}},
-      {"dem",
-       {{"density", ""},
-        {"youngs_modulus", ""},
-        {"poisson_ratio", ""},
-        {"restitution", ""},
-        {"friction", ""},
-        {"timestep", ""}}},
-      {"output", {{"directory", ""}, {"formats", ""}, {"checkpoint_seconds", ""}}},
-  };
-  return sections;
-}
-
-const SectionSpec* find_section(std::string_view name) {
-  for (const SectionSpec& s : schema()) {
-    if (s.name == name) return &s;
+std::vector<const KeyDecl*> ConfigReader::section_keys(std::string_view section) {
+  std::vector<const KeyDecl*> keys;
+  for (const KeyDecl& k : config_keys()) {
+    if (k.section == section) keys.push_back(&k);
   }
-  return nullptr;
+  return keys;
 }
 
-const KeySpec* find_key(const SectionSpec& section, std::string_view name) {
-  for (const KeySpec& k : section.keys) {
-    if (k.name == name) return &k;
-  }
-  return nullptr;
+namespace {
+
+bool is_section(std::string_view name) {
+  const std::vector<std::string_view>& sections = config_sections();
+  return std::find(sections.begin(), sections.end(), name) != sections.end();
 }
+
+}  // namespace
 
 std::optional<std::string> closest(std::string_view word,
                                    const std::vector<std::string>& candidates) {
@@ -173,24 +109,23 @@ std::string did_you_mean(const std::optional<std::string>& suggestion) {
   return suggestion ? fmt::format(" (did you mean '{}'?)", *suggestion) : std::string();
 }
 
-/// A suggestion for the unknown `key` (in `section`, or at the top level if `section` is null).
-std::optional<std::string> suggest_key(const SectionSpec* section, std::string_view key) {
-  if (section) {
+/// A suggestion for the unknown `key` (in `section`, or at the top level if `section` is empty).
+std::optional<std::string> suggest_key(std::string_view section, std::string_view key) {
+  if (!section.empty()) {
     std::vector<std::string> own;
-    for (const KeySpec& k : section->keys) own.emplace_back(k.name);
-    if (auto best = closest(key, own)) return fmt::format("{}.{}", section->name, *best);
+    for (const KeyDecl* k : ConfigReader::section_keys(section)) own.emplace_back(k->name);
+    if (auto best = closest(key, own)) return fmt::format("{}.{}", section, *best);
   }
-  for (const SectionSpec& s : schema()) {
-    if (&s != section && find_key(s, key)) return fmt::format("{}.{}", s.name, key);
+  for (const KeyDecl& k : config_keys()) {
+    if (k.section != section && k.name == key) return fmt::format("{}.{}", k.section, key);
   }
   std::vector<std::string> all;
-  for (const SectionSpec& s : schema()) {
-    if (&s == section) continue;
-    for (const KeySpec& k : s.keys) all.emplace_back(k.name);
+  for (const KeyDecl& k : config_keys()) {
+    if (k.section != section) all.emplace_back(k.name);
   }
   if (auto best = closest(key, all)) {
-    for (const SectionSpec& s : schema()) {
-      if (&s != section && find_key(s, *best)) return fmt::format("{}.{}", s.name, *best);
+    for (const KeyDecl& k : config_keys()) {
+      if (k.section != section && k.name == *best) return fmt::format("{}.{}", k.section, *best);
     }
   }
   return std::nullopt;
@@ -268,8 +203,8 @@ Override parse_override(const std::string& text) {
 
 // ---------------------------------------------------------------------------------------------
 // ConfigReader: the --set overrides, the order in which the sections are read, placing errors,
-// names, typed access, [jodrey_tory] and [output]. [container] is read in container_config.cpp,
-// [particles] in particles_config.cpp.
+// names, typed access and the plain keys of their declarations (config_keys.cpp). [container]
+// is read in container_config.cpp, [particles] in particles_config.cpp.
 
 void ConfigReader::apply(const std::string& text) {
   Override o = parse_override(text);
@@ -290,9 +225,7 @@ void ConfigReader::apply(const std::string& text) {
 
 ContainerConfig ConfigReader::read_checked_container() const {
   check_names();
-  ContainerConfig container = read_container();
-  check_reserved();
-  return container;
+  return read_container();
 }
 
 PackConfig ConfigReader::read() {
@@ -300,8 +233,12 @@ PackConfig ConfigReader::read() {
   config.source = source_;
   config.container = read_checked_container();
   const Sampler sample = read_particles(config);
-  config.jodrey_tory = read_jodrey_tory();
-  config.limits = read_run_limits();
+  read_keys("jodrey_tory", {&config.jodrey_tory, &config.limits});
+  try {
+    config.jodrey_tory.validate();
+  } catch (const std::invalid_argument& e) {
+    fail("jodrey_tory", nullptr, e.what());
+  }
   if (sample) {
     core::RandomEngine engine =
         core::make_random_engine(config.jodrey_tory.seed, SIZE_DISTRIBUTION_STREAM);
@@ -310,20 +247,9 @@ PackConfig ConfigReader::read() {
   config.analysis = read_analysis();
   config.dem = read_dem();
   config.output_formats = read_output_formats();
-  if (const toml::node* n = find("output", "directory")) {
-    const std::string dir = string_value("output.directory", *n);
-    if (dir.empty()) fail("output.directory", n, "output.directory must not be empty");
-    config.output_directory = dir;
-  }
-  if (const toml::node* n = find("output", "checkpoint_seconds")) {
-    const std::string key = "output.checkpoint_seconds";
-    config.checkpoint_seconds = number_value(key, *n, "a number of seconds >= 0");
-    if (!(config.checkpoint_seconds >= 0.0) || !std::isfinite(config.checkpoint_seconds)) {
-      fail(key, n,
-           fmt::format("{} must be a finite number of seconds >= 0 (0: no checkpoints; got {})",
-                       key, show(*n)));
-    }
-  }
+  ConfigTargets output;
+  output.pack = &config;
+  read_keys("output", output);
   return config;
 }
 
@@ -350,7 +276,7 @@ const toml::node* ConfigReader::find(std::string_view section, std::string_view 
 void ConfigReader::check_names() const {
   for (const auto& [name, node] : table_) {
     const std::string section_name(name.str());
-    const SectionSpec* section = find_section(section_name);
+    const bool section = is_section(section_name);
     const toml::table* t = node.as_table();
     if (!t) {
       if (section) {
@@ -359,12 +285,10 @@ void ConfigReader::check_names() const {
                          show(node)));
       }
       fail(section_name, &node,
-           fmt::format("unknown key '{}'{}", section_name,
-                       did_you_mean(suggest_key(nullptr, section_name))));
+           fmt::format("unknown key '{}'{}", section_name, did_you_mean(suggest_key({}, section_name))));
     }
     if (!section) {
-      std::vector<std::string> names;
-      for (const SectionSpec& s : schema()) names.emplace_back(s.name);
+      std::vector<std::string> names(config_sections().begin(), config_sections().end());
       // An unknown section introduced by --set is reported against that --set.
       std::string full = section_name;
       for (const auto& [key, text] : overridden_) {
@@ -376,17 +300,13 @@ void ConfigReader::check_names() const {
     }
     for (const auto& [key_name, value] : *t) {
       const std::string key(key_name.str());
-      if (!find_key(*section, key)) {
+      if (!find_config_key(section_name, key)) {
         const std::string full = fmt::format("{}.{}", section_name, key);
-        std::string hint = did_you_mean(suggest_key(section, key));
+        std::string hint = did_you_mean(suggest_key(section_name, key));
         if (hint.empty()) {
-          std::string valid;
-          for (const KeySpec& k : section->keys) {
-            if (!k.reserved_reason.empty()) continue;
-            if (!valid.empty()) valid += ", ";
-            valid += k.name;
-          }
-          hint = fmt::format(" (keys of [{}]: {})", section_name, valid);
+          std::vector<std::string> valid;
+          for (const KeyDecl* k : section_keys(section_name)) valid.emplace_back(k->name);
+          hint = fmt::format(" (keys of [{}]: {})", section_name, join(valid, ", "));
         }
         fail(full, &value, fmt::format("unknown key '{}'{}", full, hint));
       }
@@ -394,15 +314,55 @@ void ConfigReader::check_names() const {
   }
 }
 
-void ConfigReader::check_reserved() const {
-  for (const SectionSpec& s : schema()) {
-    for (const KeySpec& k : s.keys) {
-      if (k.reserved_reason.empty()) continue;
-      if (const toml::node* n = find(s.name, k.name)) {
-        const std::string full = fmt::format("{}.{}", s.name, k.name);
-        fail(full, n, fmt::format("{} {}", full, k.reserved_reason));
+void ConfigReader::read_keys(std::string_view section, const ConfigTargets& targets,
+                             bool (*which)(const KeyDecl&)) const {
+  for (const KeyDecl* k : section_keys(section)) {
+    if (k->type == KeyType::special || (which != nullptr && !which(*k))) continue;
+    const toml::node* n = find(section, k->name);
+    if (!n) continue;
+    const std::string full = fmt::format("{}.{}", section, k->name);
+    const auto out_of_range = [&]() {
+      fail(full, n,
+           k->note.empty()
+               ? fmt::format("{} must be {} (got {})", full, k->rule, show(*n))
+               : fmt::format("{} must be {} ({}; got {})", full, k->rule, k->note, show(*n)));
+    };
+    KeyValue value;
+    switch (k->type) {
+      case KeyType::number: {
+        const double x = number_value(full, *n, k->expected);
+        if (!std::isfinite(x) || (k->in_range != nullptr && !k->in_range(x))) out_of_range();
+        value = x;
+        break;
       }
+      case KeyType::integer: {
+        const std::int64_t i = integer_value(full, *n, k->expected);
+        if (k->in_range != nullptr && !k->in_range(static_cast<double>(i))) out_of_range();
+        value = i;
+        break;
+      }
+      case KeyType::boolean:
+        value = bool_value(full, *n);
+        break;
+      case KeyType::string: {
+        std::string text = string_value(full, *n);
+        if (k->choices.empty()) {
+          if (text.empty()) fail(full, n, fmt::format("{} must not be empty", full));
+        } else if (std::find(k->choices.begin(), k->choices.end(), text) == k->choices.end()) {
+          std::vector<std::string> quoted;
+          for (std::string_view c : k->choices) quoted.push_back(fmt::format("\"{}\"", c));
+          fail(full, n, fmt::format("{} must be {} (got {})", full, join(quoted, " or "), show(*n)));
+        }
+        value = std::move(text);
+        break;
+      }
+      case KeyType::numbers:
+        value = numbers_array(full, *n);
+        break;
+      case KeyType::special:
+        continue;
     }
+    k->store(targets, value);
   }
 }
 
@@ -460,67 +420,6 @@ std::vector<double> ConfigReader::numbers_value(const std::string& full, const t
     values.push_back(number_value(full, element));
   }
   return values;
-}
-
-packing::RunLimits ConfigReader::read_run_limits() const {
-  packing::RunLimits limits;
-  if (const toml::node* n = find("jodrey_tory", "max_iterations")) {
-    const std::string key = "jodrey_tory.max_iterations";
-    const std::int64_t m = integer_value(key, *n, "an integer >= 0");
-    if (m < 0) {
-      fail(key, n, fmt::format("{} must be an integer >= 0 (0: no limit; got {})", key, show(*n)));
-    }
-    limits.max_iterations = static_cast<std::uint64_t>(m);
-  }
-  if (const toml::node* n = find("jodrey_tory", "max_seconds")) {
-    const std::string key = "jodrey_tory.max_seconds";
-    limits.max_seconds = number_value(key, *n, "a number of seconds >= 0");
-    if (!(limits.max_seconds >= 0.0) || !std::isfinite(limits.max_seconds)) {
-      fail(key, n,
-           fmt::format("{} must be a finite number of seconds >= 0 (0: no limit; got {})", key,
-                       show(*n)));
-    }
-  }
-  return limits;
-}
-
-packing::JodreyToryParameters ConfigReader::read_jodrey_tory() const {
-  packing::JodreyToryParameters p;
-  if (const toml::node* n = find("jodrey_tory", "contraction_rate")) {
-    const std::string key = "jodrey_tory.contraction_rate";
-    p.contraction_rate = number_value(key, *n, "a number in (0, 1)");
-    if (!(p.contraction_rate > 0.0 && p.contraction_rate < 1.0)) {
-      fail(key, n, fmt::format("{} must be a number in (0, 1) (got {})", key, show(*n)));
-    }
-  }
-  if (const toml::node* n = find("jodrey_tory", "move_exponent")) {
-    const std::string key = "jodrey_tory.move_exponent";
-    const std::int64_t m = integer_value(key, *n, "one of the integers 0, 1, 2, 3");
-    if (m < 0 || m > 3) {
-      fail(key, n,
-           fmt::format("{} must be one of the integers 0, 1, 2, 3 (got {})", key, show(*n)));
-    }
-    p.move_exponent = static_cast<int>(m);
-  }
-  if (const toml::node* n = find("jodrey_tory", "seed")) {
-    const std::string key = "jodrey_tory.seed";
-    const std::int64_t s = integer_value(key, *n, "an integer >= 0");
-    if (s < 0) fail(key, n, fmt::format("{} must be an integer >= 0 (got {})", key, show(*n)));
-    p.seed = static_cast<std::uint64_t>(s);
-  }
-  if (const toml::node* n = find("jodrey_tory", "target_packing_fraction")) {
-    const std::string key = "jodrey_tory.target_packing_fraction";
-    p.target_packing_fraction = number_value(key, *n, "a number in (0, 1)");
-    if (!(p.target_packing_fraction > 0.0 && p.target_packing_fraction < 1.0)) {
-      fail(key, n, fmt::format("{} must be a number in (0, 1) (got {})", key, show(*n)));
-    }
-  }
-  try {
-    p.validate();
-  } catch (const std::invalid_argument& e) {
-    fail("jodrey_tory", nullptr, e.what());
-  }
-  return p;
 }
 
 }  // namespace detail

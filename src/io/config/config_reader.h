@@ -20,34 +20,14 @@
 
 #include "pebblepack/core/random.h"
 #include "pebblepack/io/config/config.h"
+#include "pebblepack/io/config/config_keys.h"
 #include "pebblepack/packing/jodrey_tory_parameters.h"
 #include "pebblepack/psd/continuous_distribution.h"
 
 namespace pebblepack::io::detail {
 
 // ---------------------------------------------------------------------------------------------
-// The schema (config.cpp): every section and key a pack config may hold.
-
-/// A key of a section, and why it is not accepted yet (empty: supported).
-struct KeySpec {
-  std::string_view name;
-  std::string_view reserved_reason;  // empty: supported
-};
-
-/// A section and its keys.
-struct SectionSpec {
-  std::string_view name;
-  std::vector<KeySpec> keys;
-};
-
-/// Every section of a pack config, in order.
-const std::vector<SectionSpec>& schema();
-
-/// The section `name` of the schema, or null.
-const SectionSpec* find_section(std::string_view name);
-
-/// The key `name` of `section`, or null.
-const KeySpec* find_key(const SectionSpec& section, std::string_view name);
+// Names and messages (config.cpp); the keys themselves are declared in config_keys.cpp.
 
 /// The candidate closest to `word` if it is close enough to be a likely typo.
 std::optional<std::string> closest(std::string_view word,
@@ -77,14 +57,17 @@ class ConfigReader {
   ConfigReader(toml::table table, std::filesystem::path source)
       : table_(std::move(table)), source_(source) {}
 
+  /// The keys of `section` as declared, in order.
+  static std::vector<const KeyDecl*> section_keys(std::string_view section);
+
   /// Applies one `--set section.key=value` override.
   void apply(const std::string& text);
 
   /// The validated config.
   PackConfig read();
 
-  /// Every key name checked (unknown and reserved keys), then [container] read: the start of
-  /// every config read.
+  /// Every key name checked (unknown keys), then [container] read: the start of every config
+  /// read.
   ContainerConfig read_checked_container() const;
 
   /// The validated [container] and [analysis] sections (all key names checked).
@@ -92,6 +75,17 @@ class ConfigReader {
 
   /// The validated [container] and [dem] sections (all key names checked).
   ConvertConfig read_for_convert();
+
+  // The shapes' builders, called through the registry of shapes in container_config.cpp: each
+  // reads its shape's keys into c.container.
+  void build_periodic_box(const ShapeSpec& spec, ContainerConfig& c) const;
+  void build_box(const ShapeSpec& spec, ContainerConfig& c) const;
+  void build_cylinder(const ShapeSpec& spec, ContainerConfig& c) const;
+  void build_annulus(const ShapeSpec& spec, ContainerConfig& c) const;
+  void build_sphere(const ShapeSpec& spec, ContainerConfig& c) const;
+  void build_conical_cylinder(const ShapeSpec& spec, ContainerConfig& c) const;
+  /// container.file (relative to the config's folder) and container.scale: the STL mesh.
+  void read_mesh(const ShapeSpec& spec, ContainerConfig& c) const;
 
  private:
   // config.cpp: placing errors, names, typed access, [jodrey_tory].
@@ -109,8 +103,10 @@ class ConfigReader {
   /// Rejects unknown sections and keys, with a did-you-mean suggestion where one is close.
   void check_names() const;
 
-  /// Rejects the reserved keys (those not accepted yet), each with its reason.
-  void check_reserved() const;
+  /// Reads the plain keys of `section` that `which` selects (null: all) into `targets`, as
+  /// their declarations say (config_keys.h): type, range, message.
+  void read_keys(std::string_view section, const ConfigTargets& targets,
+                 bool (*which)(const KeyDecl&) = nullptr) const;
 
   // Typed access. Integers are accepted where a number is expected, not the other way round.
 
@@ -128,20 +124,10 @@ class ConfigReader {
   std::vector<double> numbers_value(const std::string& full, const toml::node& n,
                                     std::size_t size) const;
 
-  /// Reads [jodrey_tory]: the algorithm parameters, validated.
-  packing::JodreyToryParameters read_jodrey_tory() const;
-  /// [jodrey_tory] max_iterations and max_seconds.
-  packing::RunLimits read_run_limits() const;
-
   // analysis_config.cpp: [analysis].
 
   /// Reads [analysis]: the analyses' parameters, validated.
   AnalysisConfig read_analysis() const;
-
-  /// analysis.`key` as a finite number satisfying `ok`, described by `rule` in messages.
-  template <class Ok>
-  std::optional<double> analysis_number(std::string_view key, std::string_view rule,
-                                        const Ok& ok) const;
 
   // dem_config.cpp: [dem] and output.formats.
 
@@ -168,8 +154,6 @@ class ConfigReader {
   /// container.periodic: distinct axis names; cylinders and annuli wrap along z only.
   std::array<bool, 3> periodic_axes(const ShapeSpec& spec) const;
 
-  /// container.file (relative to the config's folder) and container.scale: the STL mesh.
-  void read_mesh(ContainerConfig& c) const;
 
   // particles_config.cpp: [particles].
 

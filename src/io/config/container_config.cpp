@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -10,12 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "pebblepack/geometry/annulus.h"
-#include "pebblepack/geometry/box.h"
-#include "pebblepack/geometry/cylinder.h"
-#include "pebblepack/geometry/periodic_box.h"
-#include "pebblepack/geometry/spherical_container.h"
-#include "pebblepack/geometry/triangle_mesh.h"
+#include "pebblepack/geometry/shapes.h"
 #include "pebblepack/io/config/config.h"
 #include "pebblepack/io/formats/stl_reader.h"
 
@@ -27,11 +23,15 @@ namespace pebblepack::io::detail {
 
 namespace fs = std::filesystem;
 
-/// A container shape and the keys of [container] besides `shape` that it takes.
+/// The registry of container shapes: a shape's config name, the keys of [container] besides
+/// `shape` that it takes, and how it is built from them. (Its summary.json fields are written by
+/// a visit of the shape in io/records/json_writer.cpp.)
 struct ShapeSpec {
   std::string_view name;
   std::vector<std::string_view> required;
   std::vector<std::string_view> optional;
+  /// Builds the container from the keys (checked present and known) into `c.container`.
+  void (ConfigReader::*build)(const ShapeSpec& spec, ContainerConfig& c) const;
 };
 
 namespace {
@@ -40,14 +40,20 @@ constexpr std::string_view NOT_FOR_PERIODIC_BOX =
     "does not apply to container.shape = \"periodic_box\" (a periodic box is dimensionless: its "
     "edges follow from the final packing fraction)";
 
+/// Largest cone half-angle, degrees (exclusive): a flat bottom is a cylinder.
+constexpr double MAX_CONE_HALF_ANGLE = 90.0;
+
 const std::vector<ShapeSpec>& shapes() {
+  using R = ConfigReader;
   static const std::vector<ShapeSpec> specs = {
-      {"periodic_box", {}, {}},
-      {"box", {"size"}, {"periodic"}},
-      {"cylinder", {"radius", "height"}, {"periodic"}},
-      {"annulus", {"inner_radius", "outer_radius", "height"}, {"periodic"}},
-      {"sphere", {"radius"}, {}},
-      {"mesh", {"file"}, {"scale"}},
+      {"periodic_box", {}, {}, &R::build_periodic_box},
+      {"box", {"size"}, {"periodic"}, &R::build_box},
+      {"cylinder", {"radius", "height"}, {"periodic"}, &R::build_cylinder},
+      {"annulus", {"inner_radius", "outer_radius", "height"}, {"periodic"}, &R::build_annulus},
+      {"sphere", {"radius"}, {}, &R::build_sphere},
+      {"mesh", {"file"}, {"scale"}, &R::read_mesh},
+      {"conical_cylinder", {"radius", "height", "cone_half_angle", "outlet_radius"}, {},
+       &R::build_conical_cylinder},
   };
   return specs;
 }
@@ -79,41 +85,71 @@ ContainerConfig ConfigReader::read_container() const {
   // The constructors check their values again; the config has named the key of every value
   // it checked itself, and anything left is reported against the shape.
   try {
-    if (shape == "periodic_box") {
-      c.container = std::make_shared<const geometry::PeriodicBox>();
-    } else if (shape == "box") {
-      const std::vector<double> size = box_size();
-      c.container = std::make_shared<const geometry::Box>(core::Vec3{size[0], size[1], size[2]},
-                                                          periodic_axes(*spec));
-    } else if (shape == "cylinder") {
-      const double radius = length("radius");
-      const double height = length("height");
-      c.container =
-          std::make_shared<const geometry::Cylinder>(radius, height, periodic_axes(*spec)[2]);
-    } else if (shape == "annulus") {
-      const double inner = length("inner_radius");
-      const double outer = length("outer_radius");
-      const double height = length("height");
-      if (!(inner < outer)) {
-        fail("container.inner_radius", find("container", "inner_radius"),
-             fmt::format("container.inner_radius must be < container.outer_radius (got {} and "
-                         "{})",
-                         show(*find("container", "inner_radius")),
-                         show(*find("container", "outer_radius"))));
-      }
-      c.container =
-          std::make_shared<const geometry::Annulus>(inner, outer, height, periodic_axes(*spec)[2]);
-    } else if (shape == "sphere") {
-      c.container = std::make_shared<const geometry::SphericalContainer>(length("radius"));
-    } else {
-      read_mesh(c);
-    }
+    (this->*(spec->build))(*spec, c);
   } catch (const ConfigError&) {
     throw;
   } catch (const std::invalid_argument& e) {
     fail("container.shape", n, fmt::format("container.shape = \"{}\": {}", shape, e.what()));
   }
   return c;
+}
+
+void ConfigReader::build_periodic_box(const ShapeSpec&, ContainerConfig& c) const {
+  c.container = std::make_shared<const geometry::PeriodicBox>();
+}
+
+void ConfigReader::build_box(const ShapeSpec& spec, ContainerConfig& c) const {
+  const std::vector<double> size = box_size();
+  c.container = std::make_shared<const geometry::Box>(core::Vec3{size[0], size[1], size[2]},
+                                                      periodic_axes(spec));
+}
+
+void ConfigReader::build_cylinder(const ShapeSpec& spec, ContainerConfig& c) const {
+  const double radius = length("radius");
+  const double height = length("height");
+  c.container = std::make_shared<const geometry::Cylinder>(radius, height, periodic_axes(spec)[2]);
+}
+
+void ConfigReader::build_annulus(const ShapeSpec& spec, ContainerConfig& c) const {
+  const double inner = length("inner_radius");
+  const double outer = length("outer_radius");
+  const double height = length("height");
+  if (!(inner < outer)) {
+    fail("container.inner_radius", find("container", "inner_radius"),
+         fmt::format("container.inner_radius must be < container.outer_radius (got {} and {})",
+                     show(*find("container", "inner_radius")),
+                     show(*find("container", "outer_radius"))));
+  }
+  c.container =
+      std::make_shared<const geometry::Annulus>(inner, outer, height, periodic_axes(spec)[2]);
+}
+
+void ConfigReader::build_sphere(const ShapeSpec&, ContainerConfig& c) const {
+  c.container = std::make_shared<const geometry::SphericalContainer>(length("radius"));
+}
+
+void ConfigReader::build_conical_cylinder(const ShapeSpec&, ContainerConfig& c) const {
+  const double radius = length("radius");
+  const double height = length("height");
+  const toml::node* angle = find("container", "cone_half_angle");
+  const double degrees =
+      number_value("container.cone_half_angle", *angle, "a number of degrees in (0, 90)");
+  if (!(degrees > 0.0 && degrees < MAX_CONE_HALF_ANGLE)) {
+    fail("container.cone_half_angle", angle,
+         fmt::format("container.cone_half_angle must be a number of degrees in (0, 90) (the "
+                     "angle between the cone and the axis; got {})",
+                     show(*angle)));
+  }
+  const toml::node* outlet = find("container", "outlet_radius");
+  const double outlet_radius = number_value("container.outlet_radius", *outlet, "a number >= 0");
+  if (!(outlet_radius >= 0.0 && outlet_radius < radius)) {
+    fail("container.outlet_radius", outlet,
+         fmt::format("container.outlet_radius must be >= 0 and < container.radius (got {} and "
+                     "{})",
+                     show(*outlet), show(*find("container", "radius"))));
+  }
+  c.container = std::make_shared<const geometry::ConicalCylinder>(
+      radius, height, degrees * std::numbers::pi / 180.0, outlet_radius);
 }
 
 void ConfigReader::check_container_keys(const ShapeSpec& spec) const {
@@ -123,7 +159,8 @@ void ConfigReader::check_container_keys(const ShapeSpec& spec) const {
   };
   std::vector<std::string> own(spec.required.begin(), spec.required.end());
   own.insert(own.end(), spec.optional.begin(), spec.optional.end());
-  for (const KeySpec& k : find_section("container")->keys) {
+  for (const KeyDecl* decl : section_keys("container")) {
+    const KeyDecl& k = *decl;
     const toml::node* v = find("container", k.name);
     if (k.name == "shape" || !v || takes(k.name)) continue;
     const std::string full = fmt::format("container.{}", k.name);
@@ -192,7 +229,7 @@ std::array<bool, 3> ConfigReader::periodic_axes(const ShapeSpec& spec) const {
   return axes;
 }
 
-void ConfigReader::read_mesh(ContainerConfig& c) const {
+void ConfigReader::read_mesh(const ShapeSpec&, ContainerConfig& c) const {
   const toml::node* f = find("container", "file");
   const fs::path given = string_value("container.file", *f);
   if (given.empty()) fail("container.file", f, "container.file must not be empty");

@@ -22,26 +22,9 @@ namespace detail {
 
 DemConfig ConfigReader::read_dem() const {
   DemConfig d;
-  const auto number = [&](std::string_view key, std::string_view rule, auto ok, double& value) {
-    const toml::node* n = find("dem", key);
-    if (!n) return;
-    const std::string full = fmt::format("dem.{}", key);
-    const double x = number_value(full, *n, rule);
-    if (!std::isfinite(x) || !ok(x)) {
-      fail(full, n, fmt::format("{} must be {} (got {})", full, rule, show(*n)));
-    }
-    value = x;
-  };
-  number("density", "a number > 0 (kg/m^3)", [](double x) { return x > 0.0; }, d.density);
-  number("youngs_modulus", "a number > 0 (Pa)", [](double x) { return x > 0.0; },
-         d.youngs_modulus);
-  number("poisson_ratio", "a number in (-1, 0.5)", [](double x) { return x > -1.0 && x < 0.5; },
-         d.poisson_ratio);
-  number("restitution", "a number in (0, 1]", [](double x) { return x > 0.0 && x <= 1.0; },
-         d.restitution);
-  number("friction", "a number >= 0", [](double x) { return x >= 0.0; }, d.friction);
-  number("timestep", "a number >= 0 (s; 0: 10 % of the Rayleigh time)",
-         [](double x) { return x >= 0.0; }, d.timestep);
+  ConfigTargets targets;
+  targets.dem = &d;
+  read_keys("dem", targets);
   return d;
 }
 

@@ -264,7 +264,8 @@ void ConfigReader::read_diameters_from_file(PackConfig& config) const {
     fail("particles.distribution", particles_key("distribution"),
          "particles.distribution = \"file\" needs particles.diameters_file = \"PATH\"");
   }
-  for (const KeySpec& k : find_section("particles")->keys) {
+  for (const KeyDecl* decl : section_keys("particles")) {
+    const KeyDecl& k = *decl;
     if (k.name == "diameters_file" || k.name == "count" || k.name == "distribution") continue;
     if (const toml::node* other = particles_key(k.name)) {
       fail(fmt::format("particles.{}", k.name), other,
@@ -538,7 +539,8 @@ const toml::node* ConfigReader::require_key(const std::string& kind, std::string
 void ConfigReader::check_distribution_keys(const std::string& kind,
                                            std::vector<std::string_view> own,
                                            const std::string& own_text) const {
-  for (const KeySpec& k : find_section("particles")->keys) {
+  for (const KeyDecl* decl : section_keys("particles")) {
+    const KeyDecl& k = *decl;
     if (k.name == "count" || k.name == "packing_fraction" || k.name == "distribution") continue;
     if (std::find(own.begin(), own.end(), k.name) != own.end()) continue;
     const toml::node* v = particles_key(k.name);

@@ -99,6 +99,61 @@ void caps(SurfaceMesh& m, std::size_t n, std::uint32_t outer, bool has_inner, st
   }
 }
 
+/// A ring of `n` vertices at radius `r` and height `z` about the z axis (angle 2 pi i / n for
+/// vertex i); returns the index of its first vertex.
+std::uint32_t ring(SurfaceMesh& m, std::size_t n, double r, double z) {
+  const auto base = static_cast<std::uint32_t>(m.vertices.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    m.vertices.push_back({r * std::cos(a), r * std::sin(a), z});
+  }
+  return base;
+}
+
+/// The band between the rings `lower` and `upper` (of `n` vertices each), normals away from the
+/// axis.
+void band(SurfaceMesh& m, std::size_t n, std::uint32_t lower, std::uint32_t upper) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto j = static_cast<std::uint32_t>((i + 1) % n);
+    const auto k = static_cast<std::uint32_t>(i);
+    quad(m, lower + k, lower + j, upper + j, upper + k);
+  }
+}
+
+/// The fan closing the ring `edge` at the point (0, 0, z): normal +z if `up`, else -z.
+void fan(SurfaceMesh& m, std::size_t n, std::uint32_t edge, double z, bool up) {
+  const auto centre = static_cast<std::uint32_t>(m.vertices.size());
+  m.vertices.push_back({0.0, 0.0, z});
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto v0 = edge + static_cast<std::uint32_t>(i);
+    const auto v1 = edge + static_cast<std::uint32_t>((i + 1) % n);
+    if (up) {
+      m.faces.push_back({centre, v0, v1});
+    } else {
+      m.faces.push_back({centre, v1, v0});
+    }
+  }
+}
+
+/// The cylinder with a conical bottom: the outlet plate (or the cone's tip), the cone, the side
+/// and the lid as rings of `n` vertices at radii scaled by `outer_scale`, so that the flat
+/// facets lie outside the curved walls.
+void conical_cylinder_surface(SurfaceMesh& m, const geometry::ConicalCylinder& vessel,
+                              std::size_t n, double outer_scale) {
+  const double big_r = vessel.radius() * outer_scale;
+  const std::uint32_t rim = ring(m, n, big_r, vessel.cone_height());
+  const std::uint32_t top = ring(m, n, big_r, vessel.total_height());
+  band(m, n, rim, top);
+  fan(m, n, top, vessel.total_height(), true);
+  if (vessel.outlet_radius() > 0.0) {
+    const std::uint32_t outlet = ring(m, n, vessel.outlet_radius() * outer_scale, 0.0);
+    band(m, n, outlet, rim);
+    fan(m, n, outlet, 0.0, false);
+  } else {
+    fan(m, n, rim, 0.0, false);  // the cone from its tip
+  }
+}
+
 /// An icosphere of radius `radius` whose faces all lie at distance >= radius from the centre,
 /// refined until its edges are at most `edge`.
 void sphere_surface(SurfaceMesh& m, double radius, double edge) {
@@ -181,6 +236,9 @@ SurfaceMesh container_surface(const geometry::Container& container, std::size_t 
       [&](const geometry::TriangleMesh& mesh) {
         m.vertices = mesh.vertices();
         m.faces.assign(mesh.faces().begin(), mesh.faces().end());
+      },
+      [&](const geometry::ConicalCylinder& vessel) {
+        conical_cylinder_surface(m, vessel, segments, outer_scale);
       });
   return m;
 }

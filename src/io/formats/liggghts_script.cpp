@@ -34,7 +34,8 @@ bool liggghts_wall_is_mesh(const geometry::Container& container) {
       [](const geometry::Box&) { return false; }, [](const geometry::Cylinder&) { return false; },
       [](const geometry::Annulus&) { return false; },
       [](const geometry::SphericalContainer&) { return true; },
-      [](const geometry::TriangleMesh&) { return true; });
+      [](const geometry::TriangleMesh&) { return true; },
+      [](const geometry::ConicalCylinder&) { return true; });
 }
 
 namespace {
@@ -130,7 +131,8 @@ void write_liggghts_script(std::ostream& out, const PackingCsv& spheres,
         end_plates(annulus.height());
       },
       [&](const geometry::SphericalContainer& sphere) { mesh_walls(sphere); },
-      [&](const geometry::TriangleMesh& mesh) { mesh_walls(mesh); });
+      [&](const geometry::TriangleMesh& mesh) { mesh_walls(mesh); },
+      [&](const geometry::ConicalCylinder& vessel) { mesh_walls(vessel); });
   fmt::format_to(it, "\n# No gravity; plain NVE integration of translation and rotation\n"
                      "fix integr all nve/sphere\n\n");
   fmt::format_to(it, "compute rke all erotate/sphere\n"

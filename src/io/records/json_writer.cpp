@@ -1,5 +1,7 @@
 #include "json_writer.h"
 
+#include <numbers>
+
 #include "pebblepack/geometry/shapes.h"
 
 namespace pebblepack::io::detail {
@@ -46,6 +48,14 @@ void write_container(JsonWriter& json, const geometry::Container& c,
         json.member("file", config.file.string());
         json.member("scale", config.scale);
         json.member("faces", static_cast<std::uint64_t>(mesh.faces().size()));
+      },
+      [&](const geometry::ConicalCylinder& vessel) {
+        json.member("radius", vessel.radius());
+        json.member("height", vessel.height());
+        // In degrees, as the config gives it.
+        json.member("cone_half_angle", vessel.cone_half_angle() * 180.0 / std::numbers::pi);
+        json.member("outlet_radius", vessel.outlet_radius());
+        json.member("cone_height", vessel.cone_height());
       });
   json.member("volume", c.volume());
   json.end_object();

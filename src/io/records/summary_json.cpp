@@ -1,5 +1,11 @@
 #include "pebblepack/io/records/summary_json.h"
 
+#include <optional>
+#include <type_traits>
+#include <variant>
+
+#include "pebblepack/io/config/config_keys.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -207,11 +213,26 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   // A periodic box is dimensionless while packing: its echo gives the final edges.
   detail::write_container(json, *config.container.container, config.container, &packing.box_edges);
   write_size_distribution(json, config);
-  json.member("contraction_rate", config.jodrey_tory.contraction_rate);
-  json.member("move_exponent", static_cast<std::uint64_t>(config.jodrey_tory.move_exponent));
-  json.member("seed", static_cast<std::uint64_t>(config.jodrey_tory.seed));
-  if (config.jodrey_tory.target_packing_fraction > 0.0) {
-    json.member("target_packing_fraction", config.jodrey_tory.target_packing_fraction);
+  // The plain keys that their declarations echo (config_keys.cpp), as run.
+  for (const KeyDecl& k : config_keys()) {
+    if (k.echo == nullptr) continue;
+    const std::optional<KeyValue> value = k.echo(config);
+    if (!value) continue;
+    const std::string name(k.name);
+    std::visit(
+        [&](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, std::int64_t>) {
+            json.member(name, static_cast<std::uint64_t>(v));
+          } else if constexpr (std::is_same_v<V, bool>) {
+            json.flag(name, v);
+          } else if constexpr (std::is_same_v<V, std::string>) {
+            json.member(name, std::string_view(v));
+          } else {
+            json.member(name, v);
+          }
+        },
+        *value);
   }
   json.end_object();
 

@@ -1,4 +1,5 @@
 pebblepack_add_test(test_profiles SOURCES test_packing_fraction_profile.cpp
+                    test_conical_cylinder_profiles.cpp
                     LIBS pebblepack_analysis)
 pebblepack_add_test(test_neighbour_analyses
   SOURCES test_coordination.cpp test_pair_correlation.cpp test_bond_order.cpp

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -16,6 +17,7 @@
 #include "pebblepack/core/random.h"
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
@@ -239,7 +241,7 @@ TEST(Config, ContainerShapeRules) {
   const std::string particles = "[particles]\ncount = 3\ndiameter = 1.0\n";
   EXPECT_THAT(error_of(particles),
               HasSubstr("container.shape is missing (supported: periodic_box, box, cylinder, "
-                        "annulus, sphere, mesh)"));
+                        "annulus, sphere, mesh, conical_cylinder)"));
   EXPECT_THAT(error_of(particles, {"container.shape=periodic_bx"}),
               HasSubstr("container.shape \"periodic_bx\" is not a known shape (did you mean "
                         "\"periodic_box\"?)"));
@@ -249,7 +251,7 @@ TEST(Config, ContainerShapeRules) {
               HasSubstr("(did you mean \"annulus\"?)"));
   EXPECT_THAT(error_of(particles, {"container.shape=torus"}),
               HasSubstr("\"torus\" is not a known shape (supported: periodic_box, box, cylinder, "
-                        "annulus, sphere, mesh)"));
+                        "annulus, sphere, mesh, conical_cylinder)"));
   EXPECT_THAT(error_of(particles, {"container.shape=3"}),
               HasSubstr("container.shape must be a string (got 3, an integer)"));
 }
@@ -335,6 +337,47 @@ TEST(Config, Sphere) {
   const auto* sphere = dynamic_cast<const geometry::SphericalContainer*>(c.container.container.get());
   ASSERT_NE(sphere, nullptr);
   EXPECT_EQ(sphere->radius(), 0.5);
+}
+
+TEST(Config, ConicalCylinder) {
+  const PackConfig c = parse(container(
+      "shape = \"conical_cylinder\"\nradius = 0.05\nheight = 0.06\ncone_half_angle = 30\n"
+      "outlet_radius = 0.01\n"));
+  const auto* vessel =
+      dynamic_cast<const geometry::ConicalCylinder*>(c.container.container.get());
+  ASSERT_NE(vessel, nullptr);
+  EXPECT_EQ(vessel->radius(), 0.05);
+  EXPECT_EQ(vessel->height(), 0.06);
+  EXPECT_DOUBLE_EQ(vessel->cone_half_angle(), std::numbers::pi / 6.0);
+  EXPECT_EQ(vessel->outlet_radius(), 0.01);
+  EXPECT_NEAR(vessel->cone_height(), 0.04 * std::sqrt(3.0), 1e-15);
+  // A pointed cone: outlet radius 0.
+  EXPECT_NO_THROW(parse(container("shape = \"conical_cylinder\"\nradius = 1\nheight = 1\n"
+                                  "cone_half_angle = 45\noutlet_radius = 0\n")));
+}
+
+TEST(Config, ConicalCylinderKeysAreRequiredAndChecked) {
+  const std::string base = "shape = \"conical_cylinder\"\nradius = 0.05\nheight = 0.06\n";
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 30\n")),
+              HasSubstr("container.outlet_radius is missing (container.shape = "
+                        "\"conical_cylinder\" needs radius, height, cone_half_angle, "
+                        "outlet_radius)"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 90\noutlet_radius = 0.01\n")),
+              HasSubstr("container.cone_half_angle must be a number of degrees in (0, 90)"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 0\noutlet_radius = 0.01\n")),
+              HasSubstr("got 0)"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 30\noutlet_radius = 0.05\n")),
+              HasSubstr("container.outlet_radius must be >= 0 and < container.radius (got 0.05 "
+                        "and 0.05)"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 30\noutlet_radius = -1\n")),
+              HasSubstr("line 6: container.outlet_radius must be >= 0"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = \"steep\"\noutlet_radius = 0\n")),
+              HasSubstr("container.cone_half_angle must be a number of degrees in (0, 90) (got "
+                        "\"steep\", a string)"));
+  EXPECT_THAT(error_of(container(base + "cone_half_angle = 30\noutlet_radius = 0\nperiodic = "
+                                        "[\"z\"]\n")),
+              HasSubstr("container.periodic does not apply to container.shape = "
+                        "\"conical_cylinder\""));
 }
 
 TEST(Config, KeyNotForTheShapeIsNamedWithTheShapeAndItsKeys) {
