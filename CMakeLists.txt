@@ -57,15 +57,15 @@ add_library(pebblepack
   src/packing/block_minimum.cpp
   src/packing/jodrey_tory_parameters.cpp
   src/packing/packing.cpp
-  # The engine (src/packing/engine_state.h): the iterations in jodrey_tory.cpp, the cold parts
+  # The engine (src/packing/engine/engine_state.h): the iterations in jodrey_tory.cpp, the cold parts
   # beside it.
   src/packing/jodrey_tory.cpp
-  src/packing/jodrey_tory_setup.cpp
-  src/packing/jodrey_tory_restore.cpp
-  src/packing/jodrey_tory_finish.cpp
-  src/packing/jodrey_tory_self_check.cpp
-  src/packing/contraction_schedule.cpp
-  src/packing/neighbour_index.cpp
+  src/packing/engine/jodrey_tory_setup.cpp
+  src/packing/engine/jodrey_tory_restore.cpp
+  src/packing/engine/jodrey_tory_finish.cpp
+  src/packing/engine/jodrey_tory_self_check.cpp
+  src/packing/engine/contraction_schedule.cpp
+  src/packing/engine/neighbour_index.cpp
   src/packing/run_control.cpp
   src/packing/overlap_check.cpp
 )
@@ -78,7 +78,7 @@ if(PEBBLEPACK_NATIVE)
   target_compile_options(pebblepack PRIVATE -march=native)
 endif()
 
-# Structure analyses (DESIGN.md section 3): threads from g++'s OpenMP, radical Voronoi cells
+# Structure analyses (docs/design.md §3): threads from g++'s OpenMP, radical Voronoi cells
 # from voro++ (Debian's voro++-dev ships no CMake config, DEPENDENCIES.md).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "pebblepack/core/minimum_image.h"
 #include "sorted_cells.h"
 
 namespace pebblepack::analysis {
@@ -228,11 +229,8 @@ void nearest_bonds(const Spheres& spheres, const geometry::Container& container,
       const std::uint32_t i = cell_order[p];
       BondSums s;
       for (std::size_t t = 0; t < found[i]; ++t) {
-        core::Vec3 d = spheres.centres[neighbours[i * wanted + t]] - spheres.centres[i];
-        for (int a = 0; a < 3; ++a) {
-          if (periodic[a]) d[a] -= edges[a] * std::nearbyint(d[a] / edges[a]);  // minimum image
-        }
-        s.add(harmonics(d));
+        s.add(harmonics(core::minimum_image(
+            spheres.centres[neighbours[i * wanted + t]] - spheres.centres[i], edges, periodic)));
       }
       pass.record(i, s, static_cast<std::size_t>(chunk));
     }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "pebblepack/core/minimum_image.h"
+
 namespace pebblepack::analysis {
 
 double mean_diameter(const Spheres& spheres) {
@@ -15,11 +17,7 @@ core::Vec3 separation(const geometry::Container& container, const core::Vec3& a,
                       const core::Vec3& b) {
   const std::array<bool, 3> periodic = container.periodic_axes();
   const core::Vec3 edges = container.bounding_box().extent();
-  core::Vec3 d = b - a;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (periodic[axis]) d[axis] -= edges[axis] * std::nearbyint(d[axis] / edges[axis]);
-  }
-  return d;
+  return core::minimum_image(b - a, edges, periodic);
 }
 
 std::vector<std::uint8_t> interior_spheres(const Spheres& spheres,

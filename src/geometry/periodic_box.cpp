@@ -1,5 +1,7 @@
 #include "pebblepack/geometry/periodic_box.h"
 
+#include "pebblepack/core/minimum_image.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -38,11 +40,7 @@ core::Vec3 PeriodicBox::wrap(const core::Vec3& point) const {
 }
 
 core::Vec3 PeriodicBox::minimum_image(const core::Vec3& a, const core::Vec3& b) const {
-  core::Vec3 d = b - a;
-  for (int axis = 0; axis < 3; ++axis) {
-    d[axis] -= edges_[axis] * std::nearbyint(d[axis] / edges_[axis]);
-  }
-  return d;
+  return core::minimum_image(b - a, edges_, periodic_axes());
 }
 
 double PeriodicBox::volume() const { return edges_.x * edges_.y * edges_.z; }

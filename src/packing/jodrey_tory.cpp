@@ -15,7 +15,7 @@
 #include <emmintrin.h>
 #endif
 
-#include "engine_state.h"
+#include "engine/engine_state.h"
 #include "pebblepack/packing/run_control.h"
 
 namespace pebblepack::packing {

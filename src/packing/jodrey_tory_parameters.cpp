@@ -8,16 +8,15 @@
 namespace pebblepack::packing {
 
 void JodreyToryParameters::validate() const {
-  if (!(contraction_rate > 0.0 && contraction_rate < 1.0)) {
+  if (!valid_contraction_rate(contraction_rate)) {
     throw std::invalid_argument(
         fmt::format("jodrey_tory.contraction_rate must lie in (0, 1) (got {})", contraction_rate));
   }
-  if (move_exponent < 0 || move_exponent > 3) {
+  if (!valid_move_exponent(move_exponent)) {
     throw std::invalid_argument(
         fmt::format("jodrey_tory.move_exponent must be one of 0, 1, 2, 3 (got {})", move_exponent));
   }
-  if (target_packing_fraction != 0.0 &&
-      !(target_packing_fraction > 0.0 && target_packing_fraction < 1.0)) {
+  if (target_packing_fraction != 0.0 && !valid_target_packing_fraction(target_packing_fraction)) {
     throw std::invalid_argument(fmt::format(
         "jodrey_tory.target_packing_fraction must lie in (0, 1) (got {})", target_packing_fraction));
   }

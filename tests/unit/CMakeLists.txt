@@ -26,12 +26,12 @@ add_executable(test_debug_self_check test_debug_self_check.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_parameters.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/packing.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_setup.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_restore.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_finish.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/jodrey_tory_self_check.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/contraction_schedule.cpp
-  ${PROJECT_SOURCE_DIR}/src/packing/neighbour_index.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/jodrey_tory_setup.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/jodrey_tory_restore.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/jodrey_tory_finish.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/jodrey_tory_self_check.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/contraction_schedule.cpp
+  ${PROJECT_SOURCE_DIR}/src/packing/engine/neighbour_index.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/run_control.cpp
   ${PROJECT_SOURCE_DIR}/src/packing/overlap_check.cpp)
 target_include_directories(test_debug_self_check PRIVATE ${PROJECT_SOURCE_DIR}/include ${PCG_INCLUDE_DIR})

@@ -494,7 +494,7 @@ TEST(JodreyToryCoincident, CoincidentStartCentresSeparate) {
 }
 
 TEST(JodreyToryTermination, EveryRunFinishes) {
-  // DESIGN.md: a run never hangs. Sixty small fast runs (N = 150, sizes 1 and 0.5, delta = 2e-2,
+  // docs/design.md §1.7: a run never hangs. Sixty small fast runs (N = 150, sizes 1 and 0.5, delta = 2e-2,
   // about 1600 iterations each) must each finish within 30 times that. Seed 2 once stalled:
   // r_out was a few ulp above r_in, phi_n - phi_t rounded to 0, so Eq. 1 was skipped while
   // r_out <= r_in never came true.

@@ -1,4 +1,4 @@
-// Tests of the Jodrey-Tory engine's reference grid (src/packing/reference_grid.h) against brute
+// Tests of the Jodrey-Tory engine's reference grid (src/packing/engine/reference_grid.h) against brute
 // force: every entry within one cell width of a query point (periodic, 32-bit units) is visited
 // exactly once, also after entries have been moved between cells and with fewer than three
 // cells along an axis.
@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "packing/reference_grid.h"
+#include "packing/engine/reference_grid.h"
 #include "pebblepack/core/random.h"
 
 namespace {

@@ -228,7 +228,7 @@ TEST(PackingValidation, SameSeedSameCentresDifferentSeedDifferentCentres) {
 }
 
 TEST(PackingValidation, FinalInnerRadiusIsTheBruteForceMinimumInSmallFastRuns) {
-  // DESIGN.md section 1, step 6: final radii are f_I r_in, r_in the minimum of Eq. 2 over all
+  // docs/design.md §1.6: final radii are f_I r_in, r_in the minimum of Eq. 2 over all
   // pairs. A small system at a fast rate contracts r_out by a relatively large step at the end,
   // so r_in may end well above r_out there.
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {

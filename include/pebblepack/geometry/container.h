@@ -44,7 +44,7 @@ class Container {
   /// Which of x, y, z wrap around.
   virtual std::array<bool, 3> periodic_axes() const = 0;
   /// Whether the container's size follows from the final packing rather than being fixed: true
-  /// only for the dimensionless periodic box (DESIGN.md section 1).
+  /// only for the dimensionless periodic box (docs/design.md §1.9).
   virtual bool scales_with_packing() const { return false; }
   /// Radius of the largest sphere that fits inside (infinity where no wall bounds the region):
   /// the largest `clearance` sample_interior accepts.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pebblepack/core/aabb.h"
+#include "pebblepack/core/minimum_image.h"
 #include "pebblepack/core/vec3.h"
 #include "pebblepack/grid/cell_grid.h"
 #include "pebblepack/grid/size_class.h"
@@ -25,11 +26,7 @@ void for_each_close_pair(const std::vector<core::Vec3>& points, const core::Aabb
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const core::Vec3& p = points[i];
     grid.for_each_near(p, [&](std::uint32_t j) {
-      core::Vec3 d = points[j] - p;
-      for (int a = 0; a < 3; ++a) {
-        if (periodic[a]) d[a] -= edges[a] * std::nearbyint(d[a] / edges[a]);
-      }
-      const double d2 = core::norm2(d);
+      const double d2 = core::norm2(core::minimum_image(points[j] - p, edges, periodic));
       if (d2 < max2) f(j, i, std::sqrt(d2));
     });
     grid.insert(i, p);
@@ -58,11 +55,7 @@ void for_each_contact_pair(const std::vector<core::Vec3>& points, const std::vec
     members[c].push_back(i);
   }
   const auto visit = [&](std::uint32_t i, std::uint32_t j) {
-    core::Vec3 d = points[j] - points[i];
-    for (int a = 0; a < 3; ++a) {
-      if (periodic[a]) d[a] -= edges[a] * std::nearbyint(d[a] / edges[a]);
-    }
-    const double d2 = core::norm2(d);
+    const double d2 = core::norm2(core::minimum_image(points[j] - points[i], edges, periodic));
     const double contact = sizes[i] + sizes[j];
     if (d2 < contact * contact) f(std::min(i, j), std::max(i, j), std::sqrt(d2));
   };

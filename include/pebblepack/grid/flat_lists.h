@@ -8,7 +8,7 @@
 
 namespace pebblepack::grid {
 
-/// Many short lists of T in one flat pool (DESIGN.md section 4): owner i holds the slots
+/// Many short lists of T in one flat pool (docs/design.md §5): owner i holds the slots
 /// [begin(i), begin(i) + size(i)). A list that outgrows its slots moves to the end of the pool
 /// with half as much room again; when the pool is full, abandoned slots are reclaimed in place.
 /// Appends never double the pool, so it stays near its live size.

@@ -7,7 +7,7 @@
 
 namespace pebblepack::grid {
 
-/// Per-item neighbour lists (DESIGN.md section 4): item i's list holds the indices of its
+/// Per-item neighbour lists (docs/design.md §5): item i's list holds the indices of its
 /// neighbours, in one flat pool (see FlatLists).
 class VerletLists : public FlatLists<std::uint32_t> {
  public:

@@ -19,6 +19,16 @@ struct JodreyToryParameters {
   /// Throws std::invalid_argument naming the parameter, the rule and the value if any is out of
   /// range.
   void validate() const;
+
+  // The ranges, written once: validate() and the config's key declarations
+  // (io/config/config_keys.cpp) both use them.
+
+  /// delta in (0, 1).
+  static bool valid_contraction_rate(double delta) { return delta > 0.0 && delta < 1.0; }
+  /// n one of 0, 1, 2, 3.
+  static bool valid_move_exponent(double n) { return n >= 0.0 && n <= 3.0; }
+  /// phi* in (0, 1) (0, target mode off, is told apart by the caller).
+  static bool valid_target_packing_fraction(double phi) { return phi > 0.0 && phi < 1.0; }
 };
 
 }  // namespace pebblepack::packing

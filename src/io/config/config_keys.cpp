@@ -12,12 +12,12 @@ std::int64_t integer(const KeyValue& v) { return std::get<std::int64_t>(v); }
 
 bool positive(double x) { return x > 0.0; }
 bool non_negative(double x) { return x >= 0.0; }
-bool open_unit(double x) { return x > 0.0 && x < 1.0; }
 bool half_open_unit(double x) { return x > 0.0 && x <= 1.0; }
 
 std::vector<KeyDecl> make_keys() {
   using T = KeyType;
   using Targets = ConfigTargets;
+  using JT = packing::JodreyToryParameters;
   std::vector<KeyDecl> keys = {
       // [container]: shape-dependent; read by container_config.cpp, echoed per shape.
       {"container", "shape", T::special, "the container's shape: periodic_box, box, cylinder, "
@@ -52,14 +52,14 @@ std::vector<KeyDecl> make_keys() {
       {"particles", "packing_fraction", T::special, "rigid containers: N from this phi"},
       // [jodrey_tory]
       {"jodrey_tory", "contraction_rate", T::number, "delta of Eq. 1", "a number in (0, 1)",
-       "a number in (0, 1)", {}, open_unit, {},
+       "a number in (0, 1)", {}, JT::valid_contraction_rate, {},
        [](const Targets& t, const KeyValue& v) { t.jodrey_tory->contraction_rate = number(v); },
        [](const PackConfig& c) -> std::optional<KeyValue> {
          return c.jodrey_tory.contraction_rate;
        }},
       {"jodrey_tory", "move_exponent", T::integer, "n of Eq. 3",
        "one of the integers 0, 1, 2, 3", "one of the integers 0, 1, 2, 3", {},
-       [](double m) { return m >= 0.0 && m <= 3.0; }, {},
+       JT::valid_move_exponent, {},
        [](const Targets& t, const KeyValue& v) {
          t.jodrey_tory->move_exponent = static_cast<int>(integer(v));
        },
@@ -76,7 +76,7 @@ std::vector<KeyDecl> make_keys() {
        }},
       {"jodrey_tory", "target_packing_fraction", T::number,
        "target mode: the final packing fraction phi*", "a number in (0, 1)",
-       "a number in (0, 1)", {}, open_unit, {},
+       "a number in (0, 1)", {}, JT::valid_target_packing_fraction, {},
        [](const Targets& t, const KeyValue& v) {
          t.jodrey_tory->target_packing_fraction = number(v);
        },

@@ -137,8 +137,8 @@ std::optional<double> ConfigReader::read_packing_fraction(const ContainerConfig&
 /// N from particles.packing_fraction `phi`: the number of whole spheres of the requested
 /// sizes (mean volume `mean_volume`) that fill at most `phi` of the container,
 /// N = floor(phi V / mean_volume). Rounding down keeps the spheres at or above their requested
-/// size when a target packing fraction is then met (less than 1/(3N) relative, DESIGN.md
-/// section 1): for the paper's cylinder phi V / v = 8421.54 gives its N = 8421.
+/// size when a target packing fraction is then met (less than 1/(3N) relative, docs/design.md
+/// §1.8): for the paper's cylinder phi V / v = 8421.54 gives its N = 8421.
 std::size_t ConfigReader::derived_count(double phi, const ContainerConfig& container,
                                         double mean_volume, SizeDistributionConfig& psd) const {
   const std::string key = "particles.packing_fraction";

@@ -20,7 +20,7 @@ namespace pebblepack::io {
 struct ContainerConfig {
   std::string shape = "periodic_box";  ///< container.shape (see geometry::Container::shape)
   /// The container built from the keys, in physical units; a periodic box has unit edges (it is
-  /// dimensionless, DESIGN.md section 1).
+  /// dimensionless, docs/design.md §1.9).
   std::shared_ptr<const geometry::Container> container;
   std::filesystem::path file;  ///< mesh: the STL file as resolved (container.file)
   double scale = 1.0;          ///< mesh: container.scale, applied to the file's coordinates

@@ -10,7 +10,7 @@
 
 namespace pebblepack::io {
 
-/// Writes summary.json (DESIGN.md section 2) for a finished run of `config`: version, inputs
+/// Writes summary.json (docs/design.md §2.4) for a finished run of `config`: version, inputs
 /// (container shape, keys and volume; size distribution; algorithm parameters and target), N,
 /// final packing fraction, radius scales, iterations, `wall_seconds`, status, target, diameter
 /// scale with the requested and realised largest diameters, box edges, and

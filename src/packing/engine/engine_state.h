@@ -1,8 +1,8 @@
 #pragma once
 
 // Internal to the Jodrey-Tory engine: the state a run keeps between iterations, made of the
-// parts declared beside it. Where each part of the work lives:
-//   jodrey_tory.cpp           the iterations (hot: step, list rebuilds, rescans, settle_top)
+// parts declared beside it (src/packing/engine/). Where each part of the work lives:
+//   ../jodrey_tory.cpp        the iterations (hot: step, list rebuilds, rescans, settle_top)
 //                             and the public JodreyTory's calls into the state
 //   jodrey_tory_setup.cpp     construction: start positions, numbering, lists and keys
 //   jodrey_tory_restore.cpp   checkpoint() and the restore's checks and iteration state
