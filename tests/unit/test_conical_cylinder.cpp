@@ -27,6 +27,8 @@
 #include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/container.h"
 
+#include "container_checks.h"
+
 namespace {
 
 using pebblepack::core::Aabb;
@@ -50,51 +52,7 @@ const double ALPHA_34 = std::atan2(3.0, 4.0);
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-bool same_bits(const Vec3& a, const Vec3& b) {
-  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
-}
-
-void expect_vec_near(const Vec3& actual, const Vec3& expected, double tolerance) {
-  EXPECT_NEAR(actual.x, expected.x, tolerance);
-  EXPECT_NEAR(actual.y, expected.y, tolerance);
-  EXPECT_NEAR(actual.z, expected.z, tolerance);
-}
-
-/// Checks the signed distance and the inward normal at one point.
-void expect_distance(const Container& c, const Vec3& p, double distance, const Vec3& normal) {
-  SCOPED_TRACE(testing::Message() << "at (" << p.x << ", " << p.y << ", " << p.z << ")");
-  Vec3 n;
-  EXPECT_NEAR(c.signed_distance(p, &n), distance, 1e-14);
-  expect_vec_near(n, normal, 1e-14);
-  EXPECT_NEAR(c.signed_distance(p, nullptr), distance, 1e-14);
-}
-
-/// Calls `f`, expects std::invalid_argument whose message contains every one of `parts`.
-void expect_invalid(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning '" << parts.front() << "'";
-  } catch (const std::invalid_argument& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
-
-/// A point uniform in the box grown by `margin` on every side.
-Vec3 random_point_in(const Aabb& box, RandomEngine& engine, double margin) {
-  Vec3 p;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = box.lower[a] - margin;
-    const double hi = box.upper[a] + margin;
-    p[a] = lo + uniform01(engine) * (hi - lo);
-  }
-  return p;
-}
+using namespace pebblepack::testing_support;
 
 /// The hand-computed vessel: R = 2, H = 3, tan(alpha) = 3/4, r_o = 0.5, so h_c = 2, T = 5; the
 /// cone's surface is the line rho = 0.5 + 0.75 z, at distance 0.6 z + 0.4 - 0.8 rho inside it.

@@ -28,6 +28,8 @@
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/spherical_container.h"
 
+#include "container_checks.h"
+
 namespace {
 
 using pebblepack::core::Aabb;
@@ -49,53 +51,7 @@ constexpr double NaN = std::numeric_limits<double>::quiet_NaN();
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-bool same_bits(const Vec3& a, const Vec3& b) {
-  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
-}
-
-void expect_vec_near(const Vec3& actual, const Vec3& expected, double tolerance) {
-  EXPECT_NEAR(actual.x, expected.x, tolerance);
-  EXPECT_NEAR(actual.y, expected.y, tolerance);
-  EXPECT_NEAR(actual.z, expected.z, tolerance);
-}
-
-/// Checks the signed distance and the inward normal at one point.
-void expect_distance(const Container& c, const Vec3& p, double distance, const Vec3& normal) {
-  SCOPED_TRACE(testing::Message() << c.shape() << " at (" << p.x << ", " << p.y << ", " << p.z
-                                  << ")");
-  Vec3 n;
-  EXPECT_NEAR(c.signed_distance(p, &n), distance, 1e-14);
-  expect_vec_near(n, normal, 1e-14);
-  EXPECT_NEAR(c.signed_distance(p, nullptr), distance, 1e-14);
-}
-
-/// Calls `f`, expects std::invalid_argument whose message contains every one of `parts`.
-void expect_invalid(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning '" << parts.front() << "'";
-  } catch (const std::invalid_argument& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-}
-
-/// A point uniform in the container's bounding box grown by `margin` on every side.
-Vec3 random_point_near(const Container& c, RandomEngine& engine, double margin) {
-  const Aabb box = c.bounding_box();
-  Vec3 p;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = box.lower[a] - margin;
-    const double hi = box.upper[a] + margin;
-    p[a] = lo + uniform01(engine) * (hi - lo);
-  }
-  return p;
-}
+using namespace pebblepack::testing_support;
 
 /// The shapes the property tests run over, periodic variants included.
 std::vector<std::unique_ptr<Container>> all_shapes() {
@@ -488,7 +444,7 @@ TEST(AnnulusContainer, PushInsideMovesRadiallyBothWays) {
   RandomEngine engine = make_random_engine(61);
   for (const Annulus& thin : {Annulus(1.0, 3.0, 4.0), Annulus(0.1, 0.35, 9.0, true)}) {
     for (int k = 0; k < 1000; ++k) {
-      const Vec3 p = random_point_near(thin, engine, 0.5);
+      const Vec3 p = random_point_in(thin.bounding_box(), engine, 0.5);
       const Vec3 q = thin.push_inside(p, thin.inradius());
       EXPECT_GE(thin.signed_distance(q, nullptr), thin.inradius() * (1.0 - 4e-16));
       const Vec3 s = thin.sample_interior(engine, thin.inradius());
@@ -558,7 +514,7 @@ TEST(Containers, PushInsideClearsExactlyAndKeepsClearCentresAndPeriodicCoordinat
     const auto periodic = c->periodic_axes();
     const double scale = std::min(inradius, norm(c->bounding_box().extent()));
     for (int k = 0; k < 20000; ++k) {
-      const Vec3 p = random_point_near(*c, engine, 0.3 * scale);
+      const Vec3 p = random_point_in(c->bounding_box(), engine, 0.3 * scale);
       // Radii over the whole admissible range, the ends included.
       double r = uniform01(engine) * inradius;
       if (k % 50 == 0) r = 0.0;
@@ -598,7 +554,7 @@ TEST(Containers, PushInsideGivesTheNearestAdmissiblePoint) {
     const double scale = std::min(inradius, norm(c->bounding_box().extent()));
     for (int k = 0; k < 10; ++k) {
       const double r = (0.1 + 0.6 * uniform01(engine)) * std::min(inradius, 1.0);
-      const Vec3 p = random_point_near(*c, engine, 0.3 * scale);
+      const Vec3 p = random_point_in(c->bounding_box(), engine, 0.3 * scale);
       const Vec3 q = c->push_inside(p, r);
       const double moved = norm(q - p);
       for (int j = 0; j < 3000; ++j) {

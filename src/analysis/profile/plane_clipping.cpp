@@ -241,20 +241,9 @@ double ball_within_planes(double r, const LocalPlane* planes, int n_planes, doub
   }
   // The ball's poles are square-root ends of the slice radius.
   std::sort(cuts.begin(), cuts.begin() + n_cuts);
-  const GaussRule& rule = mapped_rule();
-  double volume = 0.0;
-  for (int piece = 0; piece + 1 < n_cuts; ++piece) {
-    const double t0 = cuts[piece];
-    const double length = cuts[piece + 1] - t0;
-    if (!(length > 0.0)) continue;
-    double sum = 0.0;
-    for (int k = 0; k < GAUSS_POINTS; ++k) {
-      const double t = t0 + length * rule.u[k];
-      const double a = std::sqrt(std::max(0.0, (r - t) * (r + t)));
-      sum += rule.weight[k] * disc_in_half_planes(a, lines.data(), n_lines, t);
-    }
-    volume += length * sum;
-  }
+  const double volume = sum_of_slices(r, cuts.data(), n_cuts, [&](double t, double a) {
+    return disc_in_half_planes(a, lines.data(), n_lines, t);
+  });
   return volume;
 }
 

@@ -32,6 +32,29 @@ GaussRule make_gauss_rule(int n, bool mapped);
 /// The GAUSS_POINTS-point rule after the substitution u = (1 - cos phi) / 2, made once.
 const GaussRule& mapped_rule();
 
+/// The ball of radius r (centre at t = 0) integrated by slices: the sum over the pieces between
+/// consecutive `cuts` (sorted; n_cuts of them) of the mapped rule applied to area(t, a), the
+/// area of the slice at t whose radius is a = sqrt(r^2 - t^2). Pieces end where area() changes
+/// regime, so that it is smooth on each.
+template <class Area>
+double sum_of_slices(double r, const double* cuts, int n_cuts, const Area& area) {
+  const GaussRule& rule = mapped_rule();
+  double sum = 0.0;
+  for (int piece = 0; piece + 1 < n_cuts; ++piece) {
+    const double t0 = cuts[piece];
+    const double length = cuts[piece + 1] - t0;
+    if (!(length > 0.0)) continue;
+    double piece_sum = 0.0;
+    for (int k = 0; k < GAUSS_POINTS; ++k) {
+      const double t = t0 + length * rule.u[k];
+      const double a2 = std::max(0.0, (r - t) * (r + t));
+      piece_sum += rule.weight[k] * area(t, std::sqrt(a2));
+    }
+    sum += length * piece_sum;
+  }
+  return sum;
+}
+
 /// Volume of the part of a ball of radius r (centre at t = 0) with t in [t_lower, t_upper],
 /// integrating area(a) over slices t, a = sqrt(r^2 - t^2) the slice radius. `critical` lists the
 /// slice radii at which area() changes regime (tangencies); the integral is split at the
@@ -55,20 +78,8 @@ double slice_integral(double r, double t_lower, double t_upper, const double* cr
     if (!symmetric && -t > lo && -t < hi) cuts[n_cuts++] = -t;
   }
   std::sort(cuts.begin(), cuts.begin() + n_cuts);
-  const GaussRule& rule = mapped_rule();
-  double sum = 0.0;
-  for (int piece = 0; piece + 1 < n_cuts; ++piece) {
-    const double t0 = cuts[piece];
-    const double length = cuts[piece + 1] - t0;
-    if (!(length > 0.0)) continue;
-    double piece_sum = 0.0;
-    for (int k = 0; k < GAUSS_POINTS; ++k) {
-      const double t = t0 + length * rule.u[k];
-      const double a2 = std::max(0.0, (r - t) * (r + t));
-      piece_sum += rule.weight[k] * area(std::sqrt(a2));
-    }
-    sum += length * piece_sum;
-  }
+  const double sum =
+      sum_of_slices(r, cuts.data(), n_cuts, [&](double, double a) { return area(a); });
   return symmetric ? 2.0 * sum : sum;
 }
 

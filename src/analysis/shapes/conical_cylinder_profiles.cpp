@@ -133,21 +133,9 @@ double ball_in_inset(const Inset& inset, double r, double d, double cz) {
   tangencies(inset.cone_offset + inset.widening * cz, inset.widening, t0, std::min(t1, t_kink));
   tangencies(inset.side, 0.0, std::max(t0, t_kink), t1);
   std::sort(cuts.begin(), cuts.begin() + n);
-  const GaussRule& rule = mapped_rule();
-  double sum = 0.0;
-  for (int piece = 0; piece + 1 < n; ++piece) {
-    const double lo = cuts[piece];
-    const double length = cuts[piece + 1] - lo;
-    if (!(length > 0.0)) continue;
-    double piece_sum = 0.0;
-    for (int k = 0; k < GAUSS_POINTS; ++k) {
-      const double t = lo + length * rule.u[k];
-      const double a = std::sqrt(std::max(0.0, (r - t) * (r + t)));
-      piece_sum += rule.weight[k] * lens_area(inset.radius(cz + t), a, d);
-    }
-    sum += length * piece_sum;
-  }
-  return sum;
+  return sum_of_slices(r, cuts.data(), n, [&](double t, double a) {
+    return lens_area(inset.radius(cz + t), a, d);
+  });
 }
 
 }  // namespace
