@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 
 #include "pebblepack/core/minimum_image.h"
-#include "sorted_cells.h"
+#include "pebblepack/grid/sorted_cells.h"
 
 namespace pebblepack::analysis {
 
@@ -140,7 +140,7 @@ struct Pass {
 void cutoff_bonds(const Spheres& spheres, const geometry::Container& container, double cutoff,
                   Pass& pass) {
   const std::size_t n = spheres.centres.size();
-  const detail::SortedCells cells(spheres.centres, container.bounding_box(),
+  const grid::SortedCells cells(spheres.centres, container.bounding_box(),
                                   container.periodic_axes(), cutoff);
   const double cutoff2 = cutoff * cutoff;
   const auto chunks = static_cast<std::ptrdiff_t>(pass.chunk_sums.size());
@@ -187,7 +187,7 @@ void nearest_bonds(const Spheres& spheres, const geometry::Container& container,
   std::vector<std::uint32_t> cell_order;
   for (;;) {
     const bool last = reach >= limit || reach > diagonal;
-    const detail::SortedCells cells(spheres.centres, domain, periodic, reach);
+    const grid::SortedCells cells(spheres.centres, domain, periodic, reach);
     if (cell_order.empty()) {
       cell_order.resize(n);
       for (std::size_t p = 0; p < n; ++p) cell_order[p] = cells.original(p);

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "pebblepack/geometry/shapes.h"
-#include "sorted_cells.h"
+#include "pebblepack/grid/sorted_cells.h"
 
 namespace pebblepack::analysis {
 
@@ -332,7 +332,7 @@ PairCorrelation pair_correlation(const Spheres& spheres, const geometry::Contain
 
   const std::vector<std::uint8_t> interior =
       interior_spheres(spheres, container, parameters.interior_wall_distance * diameter);
-  const detail::SortedCells cells(spheres.centres, domain, periodic, reach);
+  const grid::SortedCells cells(spheres.centres, domain, periodic, reach);
   // Reference spheres whose shells up to `reach` all lie inside ("bulk": every reference in a
   // periodic box) need no correction, and their counts are plain integers; the others ("cut")
   // are corrected sphere by sphere. Both lists in cell order, for memory locality.

@@ -1,5 +1,5 @@
-// Tests of the neighbour search (grid/): CellGrid::for_each_near and for_each_close_pair against
-// brute force over all pairs with minimum-image distances (cubic and non-cubic periodic boxes,
+// Tests of the neighbour search (grid/): CellGrid::for_each_near, SortedCells and
+// for_each_contact_pair against brute force over all pairs with minimum-image distances (cubic and non-cubic periodic boxes,
 // one or two cells along an axis, walled axes, unwrapped points, items moved with
 // CellGrid::move, finer cells searched over larger blocks), and VerletLists against a
 // vector-of-multisets reference under random operations.
@@ -21,6 +21,7 @@
 #include "pebblepack/core/random.h"
 #include "pebblepack/grid/cell_grid.h"
 #include "pebblepack/grid/close_pairs.h"
+#include "pebblepack/grid/sorted_cells.h"
 #include "pebblepack/grid/verlet_lists.h"
 
 namespace {
@@ -32,7 +33,7 @@ using pebblepack::core::uniform01;
 using pebblepack::core::uniform_index;
 using pebblepack::core::Vec3;
 using pebblepack::grid::CellGrid;
-using pebblepack::grid::for_each_close_pair;
+using pebblepack::grid::SortedCells;
 using pebblepack::grid::VerletLists;
 
 using Periodic = std::array<bool, 3>;
@@ -174,9 +175,12 @@ TEST_P(CellGridCases, ForEachNearStaysExactAfterMoves) {
 
 class ClosePairCases : public ::testing::TestWithParam<GridCase> {};
 
-TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
+TEST_P(ClosePairCases, SortedCellsVisitEveryPairWithinReachOnceWithItsMinimumImage) {
+  // The analyses' query (g(r), bond order): over all points, for_each_forward visits every pair
+  // closer than the reach exactly once, with its minimum-image separation; for_each_near finds
+  // every point within reach of a point.
   const GridCase c = GetParam();
-  // for_each_close_pair needs the cutoff below half of every periodic edge.
+  // SortedCells needs the reach below half of every periodic edge.
   for (int ax = 0; ax < 3; ++ax) {
     ASSERT_TRUE(!c.periodic[ax] || c.cutoff < 0.5 * c.edges[ax]) << "bad test case";
   }
@@ -195,20 +199,33 @@ TEST_P(ClosePairCases, ForEachClosePairMatchesBruteForce) {
   ASSERT_GT(expected.size(), 10u) << "test case too sparse to mean anything";
 
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> times;
-  for_each_close_pair(
-      points, domain, c.periodic, c.cutoff, [&](std::uint32_t i, std::uint32_t j, double d) {
-        EXPECT_LT(i, j);
-        const auto key = std::make_pair(std::min(i, j), std::max(i, j));
-        ++times[key];
-        const auto it = expected.find(key);
-        if (it == expected.end()) {
-          ADD_FAILURE() << "pair " << i << "," << j << " at " << d << " is not within the cutoff";
-        } else {
-          EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
-        }
-      });
+  const SortedCells cells(points, domain, c.periodic, c.cutoff);
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    cells.for_each_forward(k, [&](std::uint32_t i, std::uint32_t j, const Vec3& separation) {
+      const double d = pebblepack::core::norm(separation);
+      if (!(d < c.cutoff)) return;
+      const auto key = std::make_pair(std::min(i, j), std::max(i, j));
+      ++times[key];
+      const auto it = expected.find(key);
+      if (it == expected.end()) {
+        ADD_FAILURE() << "pair " << i << "," << j << " at " << d << " is not within the cutoff";
+      } else {
+        EXPECT_NEAR(d, it->second, 1e-12 * c.cutoff) << i << "," << j;
+      }
+    });
+  }
   for (const auto& [key, d] : expected) {
     EXPECT_EQ(times[key], 1) << "pair " << key.first << "," << key.second << " at distance " << d;
+  }
+  // for_each_near from every point: its neighbours within reach, each once.
+  for (std::uint32_t i = 0; i < c.count; ++i) {
+    std::size_t found = 0;
+    cells.for_each_near(cells.wrapped(i), [&](std::uint32_t j, const Vec3& separation) {
+      if (j != i && pebblepack::core::norm(separation) < c.cutoff) ++found;
+    });
+    std::size_t want = 0;
+    for (const auto& [key, d] : expected) want += key.first == i || key.second == i ? 1 : 0;
+    EXPECT_EQ(found, want) << "point " << i;
   }
 }
 

@@ -14,25 +14,6 @@
 
 namespace pebblepack::grid {
 
-/// Calls f(i, j, d) once for every pair i < j of `points` closer than `max_distance`, where d is
-/// the separation (minimum image along the periodic axes of `domain`). Built on a fresh CellGrid;
-/// needs max_distance < half of every periodic edge.
-template <class F>
-void for_each_close_pair(const std::vector<core::Vec3>& points, const core::Aabb& domain,
-                         std::array<bool, 3> periodic, double max_distance, F&& f) {
-  const core::Vec3 edges = domain.extent();
-  CellGrid grid(domain, periodic, max_distance, points.size());
-  const double max2 = max_distance * max_distance;
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    const core::Vec3& p = points[i];
-    grid.for_each_near(p, [&](std::uint32_t j) {
-      const double d2 = core::norm2(core::minimum_image(points[j] - p, edges, periodic));
-      if (d2 < max2) f(j, i, std::sqrt(d2));
-    });
-    grid.insert(i, p);
-  }
-}
-
 /// Calls f(i, j, d) once for every pair i < j of `points` that is closer than
 /// sizes[i] + sizes[j] (each size > 0), d the separation (minimum image along the periodic axes
 /// of `domain`). For wide ranges of sizes: the points are sorted into size classes (a factor 2

@@ -1,6 +1,9 @@
 #pragma once
 
-// Internal to the neighbour analyses (coordination, g(r), bond order): not a public header.
+// The neighbour query of the threaded analyses (g(r), bond order): fixed-reach queries from many
+// threads at once. Contact pairs of spheres of different sizes (coordination, the engine's
+// verification) use for_each_contact_pair (close_pairs.h), whose size classes keep wide size
+// ratios cheap; the engine keeps its own fixed-point grid (docs/design.md §5).
 
 #include <algorithm>
 #include <array>
@@ -11,7 +14,7 @@
 #include "pebblepack/core/aabb.h"
 #include "pebblepack/core/vec3.h"
 
-namespace pebblepack::analysis::detail {
+namespace pebblepack::grid {
 
 /// Points sorted by the cells of a uniform grid, each cell's points contiguous in memory (a
 /// counting sort), for read-only neighbour queries from many threads. Cells are at least
@@ -215,4 +218,4 @@ class SortedCells {
   std::vector<Row> rows_;  // the block, trimmed to reach
 };
 
-}  // namespace pebblepack::analysis::detail
+}  // namespace pebblepack::grid
