@@ -267,7 +267,7 @@ int run_convert(const ConvertOptions& options) {
   const fs::path base = packing_path.parent_path() / packing_path.stem();
   const fs::path main_file =
       options.output.empty() ? io::export_main_file(format, base) : fs::path(options.output);
-  const bool needs_container = format != "csv" && format != "yade";
+  const bool needs_container = io::export_needs_container(format);
   if (needs_container && options.config.empty()) {
     throw std::invalid_argument(fmt::format(
         "convert --to {}: needs --config CONFIG.toml giving the [container]", format));

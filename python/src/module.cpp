@@ -336,7 +336,7 @@ py::dict analyze_packing(const PyPacking& p, const std::vector<std::string>& ove
 std::vector<fs::path> write_packing(const PyPacking& p, const fs::path& path,
                                     const std::string& format) {
   const io::PackingCsv spheres = p.csv();
-  const bool needs_container = format != "csv" && format != "yade";
+  const bool needs_container = io::export_needs_container(format);
   if (needs_container && !p.container) {
     throw std::invalid_argument("write: format '" + format + "' needs the packing's container");
   }

@@ -48,6 +48,10 @@ void write_csv(std::ostream& out, const PackingCsv& spheres) {
 
 }  // namespace
 
+bool export_needs_container(std::string_view format) {
+  return format != "csv" && format != "yade";
+}
+
 fs::path export_main_file(std::string_view format, const fs::path& base) {
   check_format(format);
   const std::string stem = base.filename().string();

@@ -20,6 +20,10 @@ struct ExportData {
   const DemConfig& dem;
 };
 
+/// Whether `format` needs the packing's container (its walls or its box): all but csv and yade,
+/// which hold the spheres only.
+bool export_needs_container(std::string_view format);
+
 /// The main file of `format` (one of output_format_names()) for the base path `base` (folder
 /// and stem, e.g. out/packing): base + ".csv", ".data" (lammps), ".liggghts", ".xyzr" (yade),
 /// ".vtp". Throws std::invalid_argument "format: must be one of ... (got ...)".
