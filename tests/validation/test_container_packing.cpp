@@ -17,6 +17,7 @@
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
 #include "pebblepack/geometry/cylinder.h"
+#include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/periodic_box.h"
 #include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
@@ -184,6 +185,26 @@ TEST(ContainerPacking, SpheresTooLargeForTheGapAreRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cannot fit"), std::string::npos) << e.what();
   }
+}
+
+TEST(ContainerPacking, CylinderWithAConicalBottom) {
+  // Inside: clear of the outlet plate, the lid and the side, and at least r inside the cone's
+  // surface, the line rho = r_o + z tan(alpha) at distance (r_o - rho) cos(alpha) + z sin(alpha)
+  // (the vessel is convex: a ball is inside when it clears each of the four walls' surfaces).
+  const double R = 10.0, H = 8.0, r_o = 3.0, alpha = 40.0 * PI / 180.0;
+  const geometry::ConicalCylinder vessel(R, H, alpha, r_o);
+  const double top = vessel.total_height();
+  const double closed_form = PI * R * R * H + PI * vessel.cone_height() * (R * R + R * r_o + r_o * r_o) / 3.0;
+  const Packing p = pack(vessel, 800, diameter_for(0.56, 800, closed_form), 1e-3, 3, 0.56);
+  EXPECT_EQ(p.status, PackingStatus::target_reached);
+  expect_valid(p, closed_form, {false, false, false}, {2 * R, 2 * R, top},
+               [&](const Vec3& c, double r) {
+                 const double rho = std::hypot(c.x, c.y);
+                 const double slack = INSIDE_TOLERANCE * top;
+                 return rho + r <= R + slack && within(c.z, r, 0.0, top) &&
+                        (r_o - rho) * std::cos(alpha) + c.z * std::sin(alpha) >= r - slack;
+               });
+  EXPECT_NEAR(p.packing_fraction, 0.56, 1e-12);
 }
 
 TEST(ContainerPacking, SphericalContainer) {

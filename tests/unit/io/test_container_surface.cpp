@@ -11,6 +11,7 @@
 
 #include "pebblepack/geometry/annulus.h"
 #include "pebblepack/geometry/box.h"
+#include "pebblepack/geometry/conical_cylinder.h"
 #include "pebblepack/geometry/cylinder.h"
 #include "pebblepack/geometry/spherical_container.h"
 #include "pebblepack/geometry/triangle_mesh.h"
@@ -67,6 +68,24 @@ TEST(ContainerSurface, CylinderIsTheCircumscribedPrism) {
   // Periodic along z: the side only (open), each side face at distance r from the axis.
   const SurfaceMesh side = container_surface(geometry::Cylinder(r, h, true), n);
   EXPECT_EQ(side.faces.size(), 2 * n);
+}
+
+TEST(ContainerSurface, ConicalCylinderIsTheCircumscribedPrismOnItsFrustum) {
+  // Rings of n vertices at the radii scaled by 1 / cos(pi / n): every cross-section is the
+  // circumscribed n-gon, of area k rho^2 with k = n tan(pi / n), so the volume is k / pi times the
+  // vessel's (prism and frustum of similar polygons alike).
+  const std::size_t n = 24;
+  const double k = n * std::tan(pi / n);
+  for (const double outlet : {0.004, 0.0}) {
+    const geometry::ConicalCylinder vessel(0.02, 0.03, 35.0 * pi / 180.0, outlet);
+    const SurfaceMesh m = container_surface(vessel, n);
+    expect_closed(m);
+    EXPECT_NEAR(volume(m), k / pi * vessel.volume(), 1e-12 * vessel.volume()) << outlet;
+    // Every vertex lies on or outside the vessel's walls (the facets circumscribe them).
+    for (const core::Vec3& v : m.vertices) {
+      EXPECT_LE(vessel.signed_distance(v, nullptr), 1e-15) << v.x << " " << v.y << " " << v.z;
+    }
+  }
 }
 
 TEST(ContainerSurface, AnnulusIsOuterCircumscribedMinusInnerInscribed) {
