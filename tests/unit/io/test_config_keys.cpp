@@ -107,11 +107,52 @@ TEST(ConfigKeys, EverySectionHasKeysAndNamesAreUnique) {
     EXPECT_FALSE(k.meaning.empty()) << full << " has no meaning";
     if (k.type != pebblepack::io::KeyType::special) {
       EXPECT_NE(k.store, nullptr) << full << " is plain but stores nothing";
+      EXPECT_NE(k.value, nullptr) << full << " is plain but has no value";
     }
   }
   for (std::string_view section : config_sections()) {
     EXPECT_FALSE(declared({std::string(section)}).empty()) << section;
   }
+}
+
+pebblepack::io::ConfigTargets targets_of(pebblepack::io::PackConfig& c) {
+  return {&c.jodrey_tory, &c.limits, &c.analysis, &c.dem, &c};
+}
+
+/// The row of `key` in a markdown key table of `text` ("" if none).
+std::string row_of(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\n| `" + key + "`");
+  if (at == std::string::npos) return {};
+  return text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+}
+
+TEST(ConfigKeys, DeclaredDefaultsAreTheConfigsDefaultsAndTheDocumentedOnes) {
+  // A config that leaves a key out gets exactly the value of its declared default text, and the
+  // documentation's key table shows that text in the key's row.
+  const std::string base =
+      "[container]\nshape = \"periodic_box\"\n[particles]\ncount = 10\ndiameter = 1.0\n";
+  pebblepack::io::PackConfig defaults = pebblepack::io::parse_pack_config(base, "keys.toml");
+  const std::string readme = read_text("README.md");
+  const std::string analysis = read_text("docs/analysis.md");
+  const std::string dem = read_text("docs/dem.md");
+  int checked = 0;
+  for (const KeyDecl& k : config_keys()) {
+    if (k.value == nullptr || k.default_text.empty()) continue;
+    const std::string full = std::string(k.section) + "." + std::string(k.name);
+    const std::string text(k.default_text);
+    pebblepack::io::PackConfig given =
+        pebblepack::io::parse_pack_config(base, "keys.toml", {full + "=" + text});
+    EXPECT_TRUE(k.value(targets_of(defaults)) == k.value(targets_of(given)))
+        << full << ": the default is not " << text;
+    const std::string row = k.section == "dem"        ? row_of(dem, std::string(k.name))
+                            : k.section == "analysis" ? row_of(analysis, full)
+                                                      : row_of(readme, full);
+    ASSERT_FALSE(row.empty()) << full << " has no row in its key table";
+    const std::string shown = k.section == "dem" ? " " + text + " " : "`" + text + "`";
+    EXPECT_NE(row.find(shown), std::string::npos) << full << ": its row does not show " << shown;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
 }
 
 TEST(ConfigKeys, ThePlainKeysAreReadWithTheirDeclaredRange) {

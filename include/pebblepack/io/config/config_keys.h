@@ -51,6 +51,12 @@ struct KeyDecl {
   std::vector<std::string_view> choices = {};
   /// Plain keys: stores the value read.
   void (*store)(const ConfigTargets&, const KeyValue&) = nullptr;
+  /// Plain keys: the value in `targets` (a config's as read, or the defaults).
+  KeyValue (*value)(const ConfigTargets&) = nullptr;
+  /// The default as TOML text, as the documentation's key tables show it (empty: none, or one
+  /// that follows from other keys). tests/unit/io/test_config_keys.cpp checks it against the
+  /// defaults of the config structs and the tables.
+  std::string_view default_text = {};
   /// summary.json: the value as run, echoed under "inputs" (null: not echoed; nullopt: left out
   /// for this run).
   std::optional<KeyValue> (*echo)(const PackConfig&) = nullptr;
