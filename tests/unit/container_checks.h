@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <limits>
+#include <numbers>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -67,6 +71,45 @@ inline core::Vec3 random_point_in(const core::Aabb& box, core::RandomEngine& eng
     p[a] = lo + core::uniform01(engine) * (hi - lo);
   }
   return p;
+}
+
+/// Wall points on grids fine enough that every wall point lies within `spacing` of one of them,
+/// so the true distance d satisfies d <= min |p - q| <= d + spacing: the brute-force oracle of
+/// signed_distance.
+struct WallSamples {
+  std::vector<core::Vec3> points;
+  double spacing = 0.0;  // largest distance from any wall point to the nearest sample
+};
+
+/// The curved surface rho = r, z0 <= z <= z1 (flat when unrolled: grid distance bound exact).
+inline void add_tube(WallSamples& w, double r, double z0, double z1, int n_angle, int n_z) {
+  for (int i = 0; i < n_angle; ++i) {
+    const double t = 2.0 * std::numbers::pi * i / n_angle;
+    for (int j = 0; j <= n_z; ++j) {
+      w.points.push_back({r * std::cos(t), r * std::sin(t), z0 + (z1 - z0) * j / n_z});
+    }
+  }
+  w.spacing = std::max(w.spacing, 0.5 * std::hypot(2.0 * std::numbers::pi * r / n_angle, (z1 - z0) / n_z));
+}
+
+/// The flat ring r0 <= rho <= r1 at height z, as rings of n_angle points (a point at the
+/// centre for r0 = 0): within half a ring step radially plus half an angle step along the arc.
+inline void add_ring(WallSamples& w, double r0, double r1, double z, int n_angle, int n_r) {
+  for (int i = 0; i <= n_r; ++i) {
+    const double r = r0 + (r1 - r0) * i / n_r;
+    for (int k = 0; k < (r > 0.0 ? n_angle : 1); ++k) {
+      const double t = 2.0 * std::numbers::pi * k / n_angle;
+      w.points.push_back({r * std::cos(t), r * std::sin(t), z});
+    }
+  }
+  w.spacing = std::max(w.spacing, 0.5 * (r1 - r0) / n_r + std::numbers::pi * r1 / n_angle);
+}
+
+/// The sphere |x| = r on a latitude-longitude grid: half a latitude step along a meridian plus
+inline double distance_to_samples(const WallSamples& w, const core::Vec3& p) {
+  double best2 = std::numeric_limits<double>::infinity();
+  for (const core::Vec3& q : w.points) best2 = std::min(best2, core::norm2(q - p));
+  return std::sqrt(best2);
 }
 
 }  // namespace pebblepack::testing_support

@@ -118,35 +118,6 @@ Moments admissible_moments(const ConicalCylinder& c, double clearance, double z_
 // Brute-force oracle: wall points on grids fine enough that every wall point lies within
 // `spacing` of one of them, so the true distance d satisfies d <= min |p - q| <= d + spacing.
 
-struct WallSamples {
-  std::vector<Vec3> points;
-  double spacing = 0.0;  // largest distance from any wall point to the nearest sample
-};
-
-/// The curved surface rho = r, z0 <= z <= z1 (flat when unrolled: grid distance bound exact).
-void add_tube(WallSamples& w, double r, double z0, double z1, int n_angle, int n_z) {
-  for (int i = 0; i < n_angle; ++i) {
-    const double t = 2.0 * PI * i / n_angle;
-    for (int j = 0; j <= n_z; ++j) {
-      w.points.push_back({r * std::cos(t), r * std::sin(t), z0 + (z1 - z0) * j / n_z});
-    }
-  }
-  w.spacing = std::max(w.spacing, 0.5 * std::hypot(2.0 * PI * r / n_angle, (z1 - z0) / n_z));
-}
-
-/// The flat ring r0 <= rho <= r1 at height z, as rings of n_angle points (a point at the
-/// centre for r0 = 0): within half a ring step radially plus half an angle step along the arc.
-void add_ring(WallSamples& w, double r0, double r1, double z, int n_angle, int n_r) {
-  for (int i = 0; i <= n_r; ++i) {
-    const double r = r0 + (r1 - r0) * i / n_r;
-    for (int k = 0; k < (r > 0.0 ? n_angle : 1); ++k) {
-      const double t = 2.0 * PI * k / n_angle;
-      w.points.push_back({r * std::cos(t), r * std::sin(t), z});
-    }
-  }
-  w.spacing = std::max(w.spacing, 0.5 * (r1 - r0) / n_r + PI * r1 / n_angle);
-}
-
 /// The cone's surface from radius r0 at z = 0 to r1 at z = h, parametrised by the angle and
 /// the height (n_z + 1 circles of n_angle points): any surface point is within half a step
 /// along its generatrix of a circle, and on that circle within half an angle step (an arc of at
@@ -163,11 +134,6 @@ void add_cone(WallSamples& w, double r0, double r1, double h, int n_angle, int n
   w.spacing = std::max(w.spacing, 0.5 * std::hypot(r1 - r0, h) / n_z + PI * r1 / n_angle);
 }
 
-double distance_to_samples(const WallSamples& w, const Vec3& p) {
-  double best2 = INF;
-  for (const Vec3& q : w.points) best2 = std::min(best2, norm2(q - p));
-  return std::sqrt(best2);
-}
 
 /// The four walls of `c`, sampled.
 WallSamples sample_walls(const ConicalCylinder& c, int n_angle, int n_z) {

@@ -74,11 +74,6 @@ std::vector<std::unique_ptr<Container>> all_shapes() {
 // Brute-force oracle: wall points on grids fine enough that every wall point lies within
 // `spacing` of one of them, so the true distance d satisfies d <= min |p - q| <= d + spacing.
 
-struct WallSamples {
-  std::vector<Vec3> points;
-  double spacing = 0.0;  // largest distance from any wall point to the nearest sample
-};
-
 /// The rectangle o + s u + t v, s, t in [0, 1], on an (nu + 1) x (nv + 1) grid.
 void add_rectangle(WallSamples& w, const Vec3& o, const Vec3& u, const Vec3& v, int nu, int nv) {
   for (int i = 0; i <= nu; ++i) {
@@ -89,31 +84,6 @@ void add_rectangle(WallSamples& w, const Vec3& o, const Vec3& u, const Vec3& v, 
   w.spacing = std::max(w.spacing, 0.5 * std::hypot(norm(u) / nu, norm(v) / nv));
 }
 
-/// The curved surface rho = r, z0 <= z <= z1 (flat when unrolled: grid distance bound exact).
-void add_tube(WallSamples& w, double r, double z0, double z1, int n_angle, int n_z) {
-  for (int i = 0; i < n_angle; ++i) {
-    const double t = 2.0 * PI * i / n_angle;
-    for (int j = 0; j <= n_z; ++j) {
-      w.points.push_back({r * std::cos(t), r * std::sin(t), z0 + (z1 - z0) * j / n_z});
-    }
-  }
-  w.spacing = std::max(w.spacing, 0.5 * std::hypot(2.0 * PI * r / n_angle, (z1 - z0) / n_z));
-}
-
-/// The flat ring r0 <= rho <= r1 at height z, as rings of n_angle points (a point at the
-/// centre for r0 = 0): within half a ring step radially plus half an angle step along the arc.
-void add_ring(WallSamples& w, double r0, double r1, double z, int n_angle, int n_r) {
-  for (int i = 0; i <= n_r; ++i) {
-    const double r = r0 + (r1 - r0) * i / n_r;
-    for (int k = 0; k < (r > 0.0 ? n_angle : 1); ++k) {
-      const double t = 2.0 * PI * k / n_angle;
-      w.points.push_back({r * std::cos(t), r * std::sin(t), z});
-    }
-  }
-  w.spacing = std::max(w.spacing, 0.5 * (r1 - r0) / n_r + PI * r1 / n_angle);
-}
-
-/// The sphere |x| = r on a latitude-longitude grid: half a latitude step along a meridian plus
 /// half a longitude step along a parallel.
 void add_sphere_surface(WallSamples& w, double r, int n_polar, int n_azimuth) {
   for (int i = 0; i <= n_polar; ++i) {
@@ -127,11 +97,6 @@ void add_sphere_surface(WallSamples& w, double r, int n_polar, int n_azimuth) {
   w.spacing = std::max(w.spacing, r * (0.5 * PI / n_polar + PI / n_azimuth));
 }
 
-double distance_to_samples(const WallSamples& w, const Vec3& p) {
-  double best2 = INF;
-  for (const Vec3& q : w.points) best2 = std::min(best2, pebblepack::core::norm2(q - p));
-  return std::sqrt(best2);
-}
 
 /// For random points around the container: |signed_distance| agrees with the sampled walls
 /// within their spacing, its sign with `inside`, and the foot point p - d n lies on a wall.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pebblepack/io/config/config.h"
+#include "config_errors.h"
 
 namespace pebblepack::io::testing_support {
 
@@ -21,28 +22,14 @@ inline std::string fmt_double(double x) {
   return text;
 }
 
-inline const std::string BASE = R"([container]
-shape = "periodic_box"
-
-[particles]
-count = 10
-diameter = 1e-3
-)";
+/// The smallest valid pack config (config_errors.h).
+inline const std::string BASE = test::MINIMAL_PACK;
 
 inline PackConfig parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return parse_pack_config(text, "cfg/test.toml", overrides);
 }
 
-/// The message of the std::invalid_argument that `f` throws ("" and a failure if none).
-inline std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::invalid_argument thrown";
-  return "";
-}
+using test::error_of;
 
 inline std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { parse(text, overrides); });
