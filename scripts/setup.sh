@@ -7,6 +7,7 @@ PACKAGES=(cmake g++ libcli11-dev libtomlplusplus-dev libpcg-cpp-dev libfmt-dev l
           libbenchmark-dev voro++-dev python3 python3-numpy python3-matplotlib
           python3-dev python3-pytest pybind11-dev liggghts lammps
           libopenmpi-dev openmpi-bin  # pebblepack sweep under mpirun (docs/sweep.md)
+          strace  # the test that output files are synced before their rename
           clang libclang-rt-14-dev libomp-14-dev)  # the fuzz preset: clang 14, libFuzzer, OpenMP
 
 missing=()

@@ -1,5 +1,7 @@
 #include "pebblepack/io/atomic_file.h"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -42,6 +44,27 @@ fs::path create_temporary(const fs::path& target) {
   }
   throw fs::filesystem_error("cannot create a temporary file for", target,
                              std::make_error_code(std::errc::file_exists));
+}
+
+/// Forces the contents of the file `path` to the disk (fsync): a file renamed into place after
+/// this survives a power loss with its bytes, not only its name.
+void sync_file(const fs::path& path, const fs::path& target) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw fs::filesystem_error("cannot write", target, last_error());
+  const bool synced = ::fsync(fd) == 0;
+  const std::error_code error = last_error();
+  ::close(fd);
+  if (!synced) throw fs::filesystem_error("cannot write", target, error);
+}
+
+/// Forces the folder `directory`'s entries (the renames into it) to the disk. Best effort: the
+/// files are in place whatever it says, and some file systems cannot sync a folder.
+void sync_directory(const fs::path& directory) noexcept {
+  const int fd = ::open(directory.empty() ? "." : directory.c_str(),
+                        O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
 }
 
 void remove_quietly(const fs::path& path) noexcept {
@@ -91,6 +114,7 @@ void AtomicFileSet::add(const fs::path& target, const Writer& write) {
   if (!out) throw fs::filesystem_error("cannot write", target, last_error());
   out.close();
   if (out.fail()) throw fs::filesystem_error("cannot write", target, last_error());
+  sync_file(temporary, target);
 }
 
 void AtomicFileSet::commit() {
@@ -106,6 +130,15 @@ void AtomicFileSet::commit() {
       throw fs::filesystem_error("cannot move the finished file into place", target, ec);
     }
   }
+  // The renames themselves reach the disk with their folders.
+  std::vector<fs::path> folders;
+  for (const Entry& entry : entries_) {
+    const fs::path folder = entry.target.parent_path();
+    if (std::find(folders.begin(), folders.end(), folder) == folders.end()) {
+      folders.push_back(folder);
+    }
+  }
+  for (const fs::path& folder : folders) sync_directory(folder);
   entries_.clear();
 }
 

@@ -163,6 +163,62 @@ TEST(CliCheckpoint, StoppedRunResumesToTheUninterruptedPacking) {
   EXPECT_EQ(read_text(out / "packing.csv"), uninterrupted(PERIODIC));
 }
 
+TEST(CliCheckpoint, EveryFileIsSyncedBeforeItsRenameAndTheFolderAfter) {
+  // Power loss (docs/reliability.md): the kernel's own record of the run, by strace, shows an
+  // fsync of each temporary before it is renamed onto its name, and an fsync of the output
+  // folder after the last rename. A run stopped by a limit writes packing.csv, summary.json and
+  // checkpoint.bin.
+  if (std::system("strace -V >/dev/null 2>&1") != 0) GTEST_SKIP() << "strace not installed";
+  Sandbox box;
+  box.write("cfg.toml", PERIODIC);
+  const fs::path trace = box.root() / "trace";
+  std::string command = "cd " + quote(box.work().string()) + " && strace -f -y -qq -o ";
+  command += quote(trace.string());
+  command += " -e trace=fsync,rename,renameat,renameat2 ";
+  command += quote(PEBBLEPACK_CLI);
+  command += " pack cfg.toml -q --no-analysis --set jodrey_tory.max_iterations=2000";
+  command += " >/dev/null 2>&1 </dev/null";
+  const int status = std::system(command.c_str());
+  const std::string log = read_text(trace);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 4 || log.find("fsync(") == std::string::npos) {
+    GTEST_SKIP() << "strace cannot trace here (exit " << status << "): " << log.substr(0, 200);
+  }
+  const std::string folder = (box.work() / "out").string();
+  std::istringstream lines(log);
+  std::string line;
+  std::vector<std::string> synced;  // paths of the fsync calls so far, in order
+  std::vector<std::string> renamed;
+  bool folder_synced_after_last_rename = false;
+  while (std::getline(lines, line)) {
+    if (line.find(" = 0") == std::string::npos) continue;
+    if (line.find("fsync(") != std::string::npos) {
+      const std::size_t open = line.find('<');
+      const std::size_t close = line.find('>', open);
+      if (open == std::string::npos || close == std::string::npos) continue;
+      synced.push_back(line.substr(open + 1, close - open - 1));
+      if (!renamed.empty() && synced.back() == folder) folder_synced_after_last_rename = true;
+    } else if (line.find("rename") != std::string::npos) {
+      // rename("out/.packing.csv.PID.N.tmp", "out/packing.csv"): the temporary's name.
+      const std::size_t first = line.find('"');
+      const std::size_t end = line.find('"', first + 1);
+      const std::string from = line.substr(first + 1, end - first - 1);
+      const std::string name = fs::path(from).filename().string();
+      const bool before = std::any_of(synced.begin(), synced.end(), [&](const std::string& p) {
+        return fs::path(p).filename().string() == name;
+      });
+      EXPECT_TRUE(before) << "renamed without an fsync first: " << line;
+      renamed.push_back(name);
+      folder_synced_after_last_rename = false;
+    }
+  }
+  for (const char* file : {".packing.csv.", ".summary.json.", ".checkpoint.bin."}) {
+    EXPECT_TRUE(std::any_of(renamed.begin(), renamed.end(),
+                            [&](const std::string& n) { return n.rfind(file, 0) == 0; }))
+        << file << " not renamed into place";
+  }
+  EXPECT_TRUE(folder_synced_after_last_rename) << "no fsync of " << folder << " after the renames";
+}
+
 TEST(CliCheckpoint, SigtermAndSigintWriteACheckpointAndNothingElse) {
   Sandbox box;
   box.write("cfg.toml", PERIODIC);

@@ -8,8 +8,10 @@
 namespace pebblepack::io {
 
 /// Writes a set of files so that none of them ever exists half-written: each is written to a
-/// temporary file in its target's folder, and commit() renames all of them into place.
-/// Temporaries not committed are removed by the destructor.
+/// temporary file in its target's folder and forced to the disk (fsync), and commit() renames all
+/// of them into place and then syncs their folders, so that neither a killed process nor a power
+/// loss leaves a part of a file under a target's name (docs/reliability.md). Temporaries not
+/// committed are removed by the destructor.
 class AtomicFileSet {
  public:
   /// A content writer: fills the stream with the file's content.
@@ -21,11 +23,12 @@ class AtomicFileSet {
   /// Removes every temporary that was not committed.
   ~AtomicFileSet();
 
-  /// Writes `target`'s content with `write` into a new temporary beside `target`.
-  /// Throws std::filesystem::filesystem_error if the temporary cannot be written.
+  /// Writes `target`'s content with `write` into a new temporary beside `target` and syncs it to
+  /// the disk. Throws std::filesystem::filesystem_error if the temporary cannot be written.
   void add(const std::filesystem::path& target, const Writer& write);
-  /// Renames every temporary onto its target; if one rename fails, the targets already renamed
-  /// are removed again and the error is rethrown.
+  /// Renames every temporary onto its target, then syncs the targets' folders (best effort: a
+  /// file system that cannot sync a folder is not an error); if one rename fails, the targets
+  /// already renamed are removed again and the error is rethrown.
   void commit();
 
  private:
