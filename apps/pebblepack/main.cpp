@@ -160,7 +160,6 @@ std::string periodic_note(const geometry::Container& container) {
 /// "a cylinder R = 0.02445, H = 0.0463" and the like.
 std::string describe(const io::ContainerConfig& config) {
   const geometry::Container& c = *config.container;
-  if (c.scales_with_packing()) return "a periodic box";
   return geometry::visit(
       c, [](const geometry::PeriodicBox&) { return std::string("a periodic box"); },
       [&](const geometry::Box& box) {

@@ -155,31 +155,16 @@ bool inside_vessel(const ConicalCylinder& c, const Vec3& p) {
          rho <= c.outlet_radius() + (c.radius() - c.outlet_radius()) * p.z / c.cone_height();
 }
 
-/// For random points around the vessel: |signed_distance| agrees with the sampled walls within
-/// their spacing, its sign with inside_vessel, and the foot point p - d n lies on a wall.
+/// check_against_oracle over the vessel's bounding box grown by `margin`.
 void check_against_oracle(const ConicalCylinder& c, const WallSamples& walls, double margin,
                           int count, std::uint64_t seed) {
-  RandomEngine engine = make_random_engine(seed);
-  int inside_count = 0;
-  for (int k = 0; k < count; ++k) {
-    const Vec3 p = random_point_in(c.bounding_box(), engine, margin);
-    Vec3 n;
-    const double d = c.signed_distance(p, &n);
-    const double oracle = distance_to_samples(walls, p);
-    SCOPED_TRACE(testing::Message() << "point (" << p.x << ", " << p.y << ", " << p.z << ")");
-    const bool inside = inside_vessel(c, p);
-    EXPECT_EQ(d >= 0.0, inside);
-    inside_count += inside ? 1 : 0;
-    EXPECT_LE(std::abs(d), oracle + 1e-12);
-    EXPECT_GE(std::abs(d), oracle - walls.spacing - 1e-12);
-    EXPECT_NEAR(norm(n), 1.0, 1e-12);
-    const Vec3 foot = p - n * d;
-    EXPECT_LE(distance_to_samples(walls, foot), walls.spacing + 1e-12);
-    EXPECT_NEAR(c.signed_distance(foot, nullptr), 0.0, 1e-12);
+  Aabb query = c.bounding_box();
+  for (int a = 0; a < 3; ++a) {
+    query.lower[a] -= margin;
+    query.upper[a] += margin;
   }
-  // The query region must exercise both signs.
-  EXPECT_GT(inside_count, count / 10);
-  EXPECT_LT(inside_count, count - count / 10);
+  pebblepack::testing_support::check_against_oracle(
+      c, walls, [&](const Vec3& p) { return inside_vessel(c, p); }, query, count, seed);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -98,37 +98,6 @@ void add_sphere_surface(WallSamples& w, double r, int n_polar, int n_azimuth) {
 }
 
 
-/// For random points around the container: |signed_distance| agrees with the sampled walls
-/// within their spacing, its sign with `inside`, and the foot point p - d n lies on a wall.
-void check_against_oracle(const Container& c, const WallSamples& walls,
-                          const std::function<bool(const Vec3&)>& inside, const Aabb& query,
-                          int count, std::uint64_t seed) {
-  SCOPED_TRACE(c.shape());
-  RandomEngine engine = make_random_engine(seed);
-  int inside_count = 0;
-  for (int k = 0; k < count; ++k) {
-    Vec3 p;
-    for (int a = 0; a < 3; ++a) {
-      p[a] = query.lower[a] + uniform01(engine) * (query.upper[a] - query.lower[a]);
-    }
-    Vec3 n;
-    const double d = c.signed_distance(p, &n);
-    const double oracle = distance_to_samples(walls, p);
-    SCOPED_TRACE(testing::Message() << "point (" << p.x << ", " << p.y << ", " << p.z << ")");
-    EXPECT_EQ(d >= 0.0, inside(p));
-    inside_count += inside(p) ? 1 : 0;
-    EXPECT_LE(std::abs(d), oracle + 1e-12);
-    EXPECT_GE(std::abs(d), oracle - walls.spacing - 1e-12);
-    EXPECT_NEAR(norm(n), 1.0, 1e-12);
-    const Vec3 foot = p - n * d;
-    EXPECT_LE(distance_to_samples(walls, foot), walls.spacing + 1e-12);
-    EXPECT_NEAR(c.signed_distance(foot, nullptr), 0.0, 1e-12);
-  }
-  // The query region must exercise both signs.
-  EXPECT_GT(inside_count, count / 10);
-  EXPECT_LT(inside_count, count - count / 10);
-}
-
 // ---------------------------------------------------------------------------------------------
 // Box
 

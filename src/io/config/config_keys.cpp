@@ -17,6 +17,7 @@ bool half_open_unit(double x) { return x > 0.0 && x <= 1.0; }
 std::vector<KeyDecl> make_keys() {
   using T = KeyType;
   using Targets = ConfigTargets;
+  using Echo = KeyDecl::Echo;
   using JT = packing::JodreyToryParameters;
   std::vector<KeyDecl> keys = {
       // [container]: shape-dependent; read by container_config.cpp, echoed per shape.
@@ -63,11 +64,9 @@ std::vector<KeyDecl> make_keys() {
        JT::valid_contraction_rate,
        {},
        [](const Targets& t, const KeyValue& v) { t.jodrey_tory->contraction_rate = number(v); },
-       [](const Targets& t) { return KeyValue{t.jodrey_tory->contraction_rate}; },
+       [](const PackConfig& c) { return KeyValue{c.jodrey_tory.contraction_rate}; },
        "1e-3",
-       [](const PackConfig& c) -> std::optional<KeyValue> {
-         return c.jodrey_tory.contraction_rate;
-       }},
+       Echo::always},
       {"jodrey_tory",
        "move_exponent",
        T::integer,
@@ -80,11 +79,9 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.jodrey_tory->move_exponent = static_cast<int>(integer(v));
        },
-       [](const Targets& t) { return KeyValue{std::int64_t{t.jodrey_tory->move_exponent}}; },
+       [](const PackConfig& c) { return KeyValue{std::int64_t{c.jodrey_tory.move_exponent}}; },
        "1",
-       [](const PackConfig& c) -> std::optional<KeyValue> {
-         return std::int64_t{c.jodrey_tory.move_exponent};
-       }},
+       Echo::always},
       {"jodrey_tory",
        "seed",
        T::integer,
@@ -97,11 +94,9 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.jodrey_tory->seed = static_cast<std::uint64_t>(integer(v));
        },
-       [](const Targets& t) { return KeyValue{static_cast<std::int64_t>(t.jodrey_tory->seed)}; },
+       [](const PackConfig& c) { return KeyValue{static_cast<std::int64_t>(c.jodrey_tory.seed)}; },
        "1",
-       [](const PackConfig& c) -> std::optional<KeyValue> {
-         return static_cast<std::int64_t>(c.jodrey_tory.seed);
-       }},
+       Echo::always},
       {"jodrey_tory",
        "target_packing_fraction",
        T::number,
@@ -114,12 +109,9 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.jodrey_tory->target_packing_fraction = number(v);
        },
-       [](const Targets& t) { return KeyValue{t.jodrey_tory->target_packing_fraction}; },
+       [](const PackConfig& c) { return KeyValue{c.jodrey_tory.target_packing_fraction}; },
        {},
-       [](const PackConfig& c) -> std::optional<KeyValue> {
-         if (!(c.jodrey_tory.target_packing_fraction > 0.0)) return std::nullopt;
-         return c.jodrey_tory.target_packing_fraction;
-       }},
+       Echo::when_nonzero},
       {"jodrey_tory",
        "max_iterations",
        T::integer,
@@ -132,8 +124,8 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.limits->max_iterations = static_cast<std::uint64_t>(integer(v));
        },
-       [](const Targets& t) {
-         return KeyValue{static_cast<std::int64_t>(t.limits->max_iterations)};
+       [](const PackConfig& c) {
+         return KeyValue{static_cast<std::int64_t>(c.limits.max_iterations)};
        },
        "0"},
       {"jodrey_tory",
@@ -146,7 +138,7 @@ std::vector<KeyDecl> make_keys() {
        non_negative,
        {},
        [](const Targets& t, const KeyValue& v) { t.limits->max_seconds = number(v); },
-       [](const Targets& t) { return KeyValue{t.limits->max_seconds}; },
+       [](const PackConfig& c) { return KeyValue{c.limits.max_seconds}; },
        "0"},
       // [analysis]
       {"analysis",
@@ -159,7 +151,7 @@ std::vector<KeyDecl> make_keys() {
        nullptr,
        {},
        [](const Targets& t, const KeyValue& v) { t.analysis->enabled = std::get<bool>(v); },
-       [](const Targets& t) { return KeyValue{t.analysis->enabled}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.enabled}; },
        "true"},
       {"analysis",
        "figures",
@@ -171,7 +163,7 @@ std::vector<KeyDecl> make_keys() {
        nullptr,
        {},
        [](const Targets& t, const KeyValue& v) { t.analysis->figures = std::get<bool>(v); },
-       [](const Targets& t) { return KeyValue{t.analysis->figures}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.figures}; },
        "true"},
       {"analysis",
        "bin_width",
@@ -185,7 +177,7 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.profiles.bin_width = number(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.profiles.bin_width}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.parameters.profiles.bin_width}; },
        "0"},
       {"analysis",
        "contact_shell",
@@ -199,7 +191,9 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.coordination.contact_shell = number(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.coordination.contact_shell}; },
+       [](const PackConfig& c) {
+         return KeyValue{c.analysis.parameters.coordination.contact_shell};
+       },
        "0.025"},
       {"analysis",
        "interior_wall_distance",
@@ -216,8 +210,8 @@ std::vector<KeyDecl> make_keys() {
          p.pair_correlation.interior_wall_distance = number(v);
          p.bond_order.interior_wall_distance = number(v);
        },
-       [](const Targets& t) {
-         return KeyValue{t.analysis->parameters.coordination.interior_wall_distance};
+       [](const PackConfig& c) {
+         return KeyValue{c.analysis.parameters.coordination.interior_wall_distance};
        },
        "1"},
       {"analysis",
@@ -232,8 +226,8 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.pair_correlation.max_distance = number(v);
        },
-       [](const Targets& t) {
-         return KeyValue{t.analysis->parameters.pair_correlation.max_distance};
+       [](const PackConfig& c) {
+         return KeyValue{c.analysis.parameters.pair_correlation.max_distance};
        },
        "3"},
       {"analysis",
@@ -248,7 +242,9 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.pair_correlation.bin_width = number(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.pair_correlation.bin_width}; },
+       [](const PackConfig& c) {
+         return KeyValue{c.analysis.parameters.pair_correlation.bin_width};
+       },
        "0.01"},
       {"analysis",
        "bond_order_neighbours",
@@ -264,11 +260,10 @@ std::vector<KeyDecl> make_keys() {
                                                       ? analysis::NeighbourRule::cutoff
                                                       : analysis::NeighbourRule::nearest;
        },
-       [](const Targets& t) {
-         return KeyValue{
-             std::string(t.analysis->parameters.bond_order.rule == analysis::NeighbourRule::cutoff
-                             ? "cutoff"
-                             : "nearest")};
+       [](const PackConfig& c) {
+         return KeyValue{std::string(
+             c.analysis.parameters.bond_order.rule == analysis::NeighbourRule::cutoff ? "cutoff"
+                                                                                      : "nearest")};
        },
        R"("cutoff")"},
       {"analysis",
@@ -283,7 +278,7 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.bond_order.cutoff = number(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.bond_order.cutoff}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.parameters.bond_order.cutoff}; },
        "1.2"},
       {"analysis",
        "bond_order_nearest",
@@ -297,8 +292,8 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.bond_order.nearest = static_cast<std::size_t>(integer(v));
        },
-       [](const Targets& t) {
-         return KeyValue{static_cast<std::int64_t>(t.analysis->parameters.bond_order.nearest)};
+       [](const PackConfig& c) {
+         return KeyValue{static_cast<std::int64_t>(c.analysis.parameters.bond_order.nearest)};
        },
        "12"},
       {"analysis",
@@ -313,7 +308,7 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.voronoi = std::get<bool>(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.voronoi}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.parameters.voronoi}; },
        "true"},
       {"analysis",
        "section_heights",
@@ -327,7 +322,7 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.section_heights = std::get<std::vector<double>>(v);
        },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.section_heights}; }},
+       [](const PackConfig& c) { return KeyValue{c.analysis.parameters.section_heights}; }},
       {"analysis",
        "q6_bin_width",
        T::number,
@@ -338,7 +333,7 @@ std::vector<KeyDecl> make_keys() {
        half_open_unit,
        {},
        [](const Targets& t, const KeyValue& v) { t.analysis->parameters.q6_bin_width = number(v); },
-       [](const Targets& t) { return KeyValue{t.analysis->parameters.q6_bin_width}; },
+       [](const PackConfig& c) { return KeyValue{c.analysis.parameters.q6_bin_width}; },
        "0.01"},
       {"analysis",
        "local_packing_fraction_bin_width",
@@ -352,8 +347,8 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.analysis->parameters.local_packing_fraction_bin_width = number(v);
        },
-       [](const Targets& t) {
-         return KeyValue{t.analysis->parameters.local_packing_fraction_bin_width};
+       [](const PackConfig& c) {
+         return KeyValue{c.analysis.parameters.local_packing_fraction_bin_width};
        },
        "0.01"},
       // [dem]
@@ -367,7 +362,7 @@ std::vector<KeyDecl> make_keys() {
        positive,
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->density = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->density}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.density}; },
        "2400"},
       {"dem",
        "youngs_modulus",
@@ -379,7 +374,7 @@ std::vector<KeyDecl> make_keys() {
        positive,
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->youngs_modulus = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->youngs_modulus}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.youngs_modulus}; },
        "90e9"},
       {"dem",
        "poisson_ratio",
@@ -391,7 +386,7 @@ std::vector<KeyDecl> make_keys() {
        [](double x) { return x > -1.0 && x < 0.5; },
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->poisson_ratio = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->poisson_ratio}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.poisson_ratio}; },
        "0.24"},
       {"dem",
        "restitution",
@@ -403,7 +398,7 @@ std::vector<KeyDecl> make_keys() {
        half_open_unit,
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->restitution = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->restitution}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.restitution}; },
        "0.9"},
       {"dem",
        "friction",
@@ -415,7 +410,7 @@ std::vector<KeyDecl> make_keys() {
        non_negative,
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->friction = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->friction}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.friction}; },
        "0.2"},
       {"dem",
        "timestep",
@@ -427,7 +422,7 @@ std::vector<KeyDecl> make_keys() {
        non_negative,
        {},
        [](const Targets& t, const KeyValue& v) { t.dem->timestep = number(v); },
-       [](const Targets& t) { return KeyValue{t.dem->timestep}; },
+       [](const PackConfig& c) { return KeyValue{c.dem.timestep}; },
        "0"},
       // [output]
       {"output",
@@ -442,7 +437,7 @@ std::vector<KeyDecl> make_keys() {
        [](const Targets& t, const KeyValue& v) {
          t.pack->output_directory = std::get<std::string>(v);
        },
-       [](const Targets& t) { return KeyValue{t.pack->output_directory.string()}; },
+       [](const PackConfig& c) { return KeyValue{c.output_directory.string()}; },
        R"("out")"},
       {"output", "formats", T::special, "formats written beside packing.csv"},
       {"output",
@@ -455,7 +450,7 @@ std::vector<KeyDecl> make_keys() {
        non_negative,
        {},
        [](const Targets& t, const KeyValue& v) { t.pack->checkpoint_seconds = number(v); },
-       [](const Targets& t) { return KeyValue{t.pack->checkpoint_seconds}; },
+       [](const PackConfig& c) { return KeyValue{c.checkpoint_seconds}; },
        "300"},
   };
   return keys;

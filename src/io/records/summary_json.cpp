@@ -1,6 +1,5 @@
 #include "pebblepack/io/records/summary_json.h"
 
-#include <optional>
 #include <type_traits>
 #include <variant>
 
@@ -215,9 +214,9 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
   write_size_distribution(json, config);
   // The plain keys that their declarations echo (config_keys.cpp), as run.
   for (const KeyDecl& k : config_keys()) {
-    if (k.echo == nullptr) continue;
-    const std::optional<KeyValue> value = k.echo(config);
-    if (!value) continue;
+    if (k.echo == KeyDecl::Echo::never) continue;
+    const KeyValue value = k.value(config);
+    if (k.echo == KeyDecl::Echo::when_nonzero && std::get<double>(value) == 0.0) continue;
     const std::string name(k.name);
     std::visit(
         [&](const auto& v) {
@@ -232,7 +231,7 @@ void write_summary_json(std::ostream& out, const PackConfig& config,
             json.member(name, v);
           }
         },
-        *value);
+        value);
   }
   json.end_object();
 

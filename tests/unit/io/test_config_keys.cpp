@@ -115,10 +115,6 @@ TEST(ConfigKeys, EverySectionHasKeysAndNamesAreUnique) {
   }
 }
 
-pebblepack::io::ConfigTargets targets_of(pebblepack::io::PackConfig& c) {
-  return {&c.jodrey_tory, &c.limits, &c.analysis, &c.dem, &c};
-}
-
 /// The row of `key` in a markdown key table of `text` ("" if none).
 std::string row_of(const std::string& text, const std::string& key) {
   const std::size_t at = text.find("\n| `" + key + "`");
@@ -131,7 +127,8 @@ TEST(ConfigKeys, DeclaredDefaultsAreTheConfigsDefaultsAndTheDocumentedOnes) {
   // documentation's key table shows that text in the key's row.
   const std::string base =
       "[container]\nshape = \"periodic_box\"\n[particles]\ncount = 10\ndiameter = 1.0\n";
-  pebblepack::io::PackConfig defaults = pebblepack::io::parse_pack_config(base, "keys.toml");
+  const pebblepack::io::PackConfig defaults =
+      pebblepack::io::parse_pack_config(base, "keys.toml");
   const std::string readme = read_text("README.md");
   const std::string analysis = read_text("docs/analysis.md");
   const std::string dem = read_text("docs/dem.md");
@@ -140,9 +137,9 @@ TEST(ConfigKeys, DeclaredDefaultsAreTheConfigsDefaultsAndTheDocumentedOnes) {
     if (k.value == nullptr || k.default_text.empty()) continue;
     const std::string full = std::string(k.section) + "." + std::string(k.name);
     const std::string text(k.default_text);
-    pebblepack::io::PackConfig given =
+    const pebblepack::io::PackConfig given =
         pebblepack::io::parse_pack_config(base, "keys.toml", {full + "=" + text});
-    EXPECT_TRUE(k.value(targets_of(defaults)) == k.value(targets_of(given)))
+    EXPECT_TRUE(k.value(defaults) == k.value(given))
         << full << ": the default is not " << text;
     const std::string row = k.section == "dem"        ? row_of(dem, std::string(k.name))
                             : k.section == "analysis" ? row_of(analysis, full)

@@ -8,7 +8,6 @@
 // key table against it.
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -51,15 +50,19 @@ struct KeyDecl {
   std::vector<std::string_view> choices = {};
   /// Plain keys: stores the value read.
   void (*store)(const ConfigTargets&, const KeyValue&) = nullptr;
-  /// Plain keys: the value in `targets` (a config's as read, or the defaults).
-  KeyValue (*value)(const ConfigTargets&) = nullptr;
+  /// Plain keys: the value in `config` (as read, or the defaults).
+  KeyValue (*value)(const PackConfig&) = nullptr;
   /// The default as TOML text, as the documentation's key tables show it (empty: none, or one
   /// that follows from other keys). tests/unit/io/test_config_keys.cpp checks it against the
   /// defaults of the config structs and the tables.
   std::string_view default_text = {};
-  /// summary.json: the value as run, echoed under "inputs" (null: not echoed; nullopt: left out
-  /// for this run).
-  std::optional<KeyValue> (*echo)(const PackConfig&) = nullptr;
+  /// Whether summary.json echoes the value as run under "inputs".
+  enum class Echo {
+    never,
+    always,
+    when_nonzero,  ///< a number whose 0 means "off" (target mode)
+  };
+  Echo echo = Echo::never;
 };
 
 /// Every key, section by section in the order of config_sections(), keys in the order messages
